@@ -252,7 +252,7 @@ def test_tutorial_case_validates_and_generates(tmp_path):
     assert _count(res, "fluid", 1) == _count(res, "fluid", 2) == 21
     assert _count(res, "bound", 1) == 7 * 7
     assert _count(res, "fluid", 0) == 81 * 21 - 2 * 21 - 7 * 7
-    assert _count(res, "bound", 0) == 2 * 4 * 111
+    assert _count(res, "bound", 0) == _count(res, "bound", 2) == 4 * 111    # bottom and top walls
 
 
 def test_validate_helpers_on_analytic_signals():
