@@ -784,6 +784,7 @@ class Simulation:
             if any(v > 0 for k, v in new_out.items() if k != "inout"):
                 warn(f"Part_{self.ipart:04d}: particles excluded since the last Part: " +
                      ", ".join(f"{v} {k}" for k, v in new_out.items() if v and k != "inout"))
+        self._warn_bound_compression(n)
         row.update({f"_out_{k}": v for k, v in self.nout.items()})
         self.part_rows.append(row)
         self.part_steps0 = self.nstep
@@ -817,6 +818,34 @@ class Simulation:
             for k, v in self.inout.to_dict().items():
                 d[f"inout_{k}"] = np.asarray(v)
         return d
+
+    def _warn_bound_compression(self, n: int) -> None:
+        """Warn once when boundary particles are compressed beyond RhopOutMax (pysphys' own diagnostic).
+
+        DBC boundary density follows the continuity equation without an upper limit (as in DualSPHysics), so a
+        wall particle that fluid keeps converging on (next to the far end of an outlet buffer, where the buffer
+        particles vanish) compresses for ever; its pressure then repels anything that comes near
+        (doc/integration_findings.md F4). mDBC walls take their density from the ghost node instead.
+        """
+        if getattr(self, "_bound_rhop_warned", False):
+            return
+        p = self.parts
+        bound = p.kind[:n] != KIND_FLUID
+        if not bound.any():
+            return
+        rhop = p.rhop[:n]
+        over = bound & (rhop > self.sc.rhopoutmax)
+        if not over.any():
+            return
+        self._bound_rhop_warned = True
+        imax = int(np.flatnonzero(over)[np.argmax(rhop[over])])
+        mks = sorted({int(m) for m in p.mk[:n][over]})
+        x, y, z = (float(c) for c in p.pos[imax])
+        warn(f"Part_{self.ipart:04d}: {int(over.sum())} boundary particles (mk {', '.join(map(str, mks))}) are "
+             f"denser than RhopOutMax {self.sc.rhopoutmax:g} kg/m^3, up to {float(rhop[imax]):.6g} at "
+             f"({x:.4g}, {y:.4g}, {z:.4g}): DBC walls compress where fluid keeps converging on them, e.g. next "
+             f"to the far end of an outlet buffer; mDBC walls (Boundary=2 with normals) do not "
+             f"(said once per run)")
 
     def save_state(self) -> str:
         path = os.path.join(self.dirdata, f"State_{self.ipart:04d}.npz")

@@ -132,3 +132,25 @@ def test_tutorial_quoted_error_message(tmp_path):
     prefix = re.sub(r"\s+", " ", quoted.group(1)).split("...")[0].rstrip(", ")
     assert msg.startswith(prefix), (msg, prefix)
     assert int(quoted.group(2)) == 1 + xml[: xml.index("<drawbox>")].count("\n")
+
+
+def test_tutorial_with_dbc_walls_warns_of_compressed_walls(tutorial_run, tmp_path):
+    """The page's case with plain DBC walls: the solver says once that wall particles are compressed.
+
+    DBC density follows continuity with no upper limit (as DualSPHysics); next to the far end of the outlet
+    buffer it passes RhopOutMax (1300) by about 0.5 s. The page's mDBC run must not warn.
+    """
+    _, results = tutorial_run
+    solver = next(r for c, r in results.items() if c.startswith("pysphys solver"))
+    assert "denser than RhopOutMax" not in solver.stderr
+    xml = _blocks(TUTORIAL.read_text(), "xml")[0]
+    assert '<parameter key="Boundary" value="2" />' in xml
+    (tmp_path / "Dbc_Def.xml").write_text(xml.replace('<parameter key="Boundary" value="2" />', ""))
+    assert _run("pysphys gencase Dbc_Def.xml out/Dbc -q", tmp_path).returncode == 0
+    res = _run("pysphys solver out/Dbc out --threads 2 --tmax 0.7 --no-parts", tmp_path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    lines = [ln for ln in res.stderr.splitlines() if "denser than RhopOutMax" in ln]
+    assert len(lines) == 1                                # said once per run
+    m = re.search(r"boundary particles \(mk ([0-9, ]+)\) .* at \(([-0-9.e]+), ", lines[0])
+    assert m and set(m.group(1).split(", ")) <= {"10", "12"}   # the walls, not the block (mk 11)
+    assert float(m.group(2)) > 1.6                        # at the outlet end (the outlet plane is x = 1.6)
