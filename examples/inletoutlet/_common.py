@@ -179,6 +179,32 @@ def wave_height(t: np.ndarray, s: np.ndarray) -> float:
     return float(np.mean(hs))
 
 
+def sinusoid_fit(t: np.ndarray, s: np.ndarray, fmin: float, fmax: float, nf: int = 2001) -> tuple[float, float]:
+    """(frequency, amplitude) of the sinusoid a cos(2 pi f t) + b sin(2 pi f t) that best fits s - mean(s).
+
+    Least squares over a grid of nf frequencies in [fmin, fmax], refined once around the best one; the
+    amplitude is hypot(a, b). For a shedding cylinder this is the amplitude of the lift's fundamental, the
+    quantity the literature's "Cl amplitude" of a clean periodic wake is; noise at other frequencies (the
+    SPH pressure noise of a force signal) does not enter it, unlike (max - min)/2.
+    """
+    t = np.asarray(t, float)
+    y = np.asarray(s, float) - np.mean(s)
+
+    def resid(f):
+        a = np.c_[np.cos(2 * np.pi * f * t), np.sin(2 * np.pi * f * t)]
+        c = np.linalg.lstsq(a, y, rcond=None)[0]
+        return float(((a @ c - y) ** 2).sum()), float(np.hypot(*c))
+
+    fs = np.linspace(fmin, fmax, nf)
+    r = [resid(f)[0] for f in fs]
+    k = int(np.argmin(r))
+    df = fs[1] - fs[0] if nf > 1 else 0.0
+    fine = np.linspace(fs[k] - df, fs[k] + df, 41)
+    rf = [resid(f) for f in fine]
+    j = int(np.argmin([x[0] for x in rf]))
+    return float(fine[j]), rf[j][1]
+
+
 # ----------------------------------------------------------------------------------------------------------
 # figures and the report
 # ----------------------------------------------------------------------------------------------------------

@@ -269,3 +269,23 @@ def test_validate_helpers_on_analytic_signals():
     assert math.isnan(cm.zero_crossing_period(t[:100], s[:100]))
     assert cm.within(1.04, 1.0, 0.05) and not cm.within(1.06, 1.0, 0.05) and cm.within(None, 1, 0.1) is None
     assert cm.in_band(2.1, 2.0, 2.05, 0.05) and not cm.in_band(1.85, 2.0, 2.05, 0.05)
+
+
+def test_sinusoid_fit_takes_the_fundamental_out_of_noise():
+    """The Cl-amplitude estimator of 01's validate.py: a 0.33 sinusoid at St 0.164 under spiky noise."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("_common_examples", EXAMPLES / "_common.py")
+    cm = importlib.util.module_from_spec(spec)
+    sys.modules["_common_examples"] = cm
+    spec.loader.exec_module(cm)
+    rng = np.random.default_rng(3)
+    t = np.arange(6.0, 12.0, 0.05)
+    f0 = 0.164 * 1.0 / 0.2
+    clean = 0.33 * np.sin(2 * np.pi * f0 * t + 0.7)
+    noisy = clean + 0.15 * rng.standard_normal(t.size) + 0.02
+    f, amp = cm.sinusoid_fit(t, noisy, 0.3, 2.5)
+    assert abs(f / f0 - 1.0) < 0.02                    # record of 6 s: 1/T = 0.2 f0
+    assert abs(amp / 0.33 - 1.0) < 0.05
+    assert (noisy.max() - noisy.min()) / 2 > 0.5        # what (max - min)/2 would have said
+    f, amp = cm.sinusoid_fit(t, clean, 0.3, 2.5)
+    assert abs(f / f0 - 1.0) < 1e-3 and abs(amp / 0.33 - 1.0) < 1e-3

@@ -10,7 +10,9 @@ does (pysphys.post.forces), and:
 
     Cd = 2 Fx / (rho U^2 D), Cl = 2 Fz / (rho U^2 D) (per metre of span), D = 0.2 m, U = 1 m/s
     mean Cd over the window (default: the second half of the run)
-    Cl amplitude = (max - min)/2 over the window; St = f D / U from the FFT of Cl (Re 100, 200)
+    Cl amplitude = amplitude of the sinusoid at the shedding frequency fitted to Cl over the window (least
+    squares; the fundamental, what the literature quotes for a periodic wake); (max - min)/2, which SPH's
+    pressure noise inflates, is reported beside it; St = f D / U from the FFT of Cl (Re 100, 200)
 
 When is a check decided? Re 20 is a steady flow: the run decides once its Cd has settled, i.e. the
 means of the two halves of the window differ by less than 2 % and the window starts after 1.5 s
@@ -35,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import Check, in_band, open_run, pyplot, write_report, exit_status  # noqa: E402
+from _common import Check, in_band, open_run, pyplot, sinusoid_fit, write_report, exit_status  # noqa: E402
 
 D, U, H = 0.2, 1.0, 2.0
 MK_CYLINDER = 10                      # mkbound 0 + mkboundfirst 10
@@ -101,9 +103,14 @@ def main(argv=None) -> int:
                         f"within the band +-{MARGIN:.0%} ({ref['src']}); {why}",
                         in_band(cd_u, *ref["cd"], MARGIN) if reached else None)]
         if ref["cl"] is not None:
-            checks.append(Check("Cl amplitude", s["cl_amplitude"], f"{ref['cl'][0]}-{ref['cl'][1]}",
-                                f"within the band +-{MARGIN:.0%}",
-                                in_band(s["cl_amplitude"], *ref["cl"], MARGIN) if reached else None))
+            w = (t >= s["window"][0]) & (t <= s["window"][1])
+            f_fit, cl_fund = sinusoid_fit(t[w], cl[w], 0.5 * 0.12 * U / D, 2.0 * 0.25 * U / D)
+            s["cl_fundamental"], s["strouhal_fit"] = cl_fund, f_fit * D / U
+            checks.append(Check("Cl amplitude (fundamental: sinusoid fitted at the shedding frequency)", cl_fund,
+                                f"{ref['cl'][0]}-{ref['cl'][1]}", f"within the band +-{MARGIN:.0%}",
+                                in_band(cl_fund, *ref["cl"], MARGIN) if reached else None))
+            checks.append(Check("Cl (max - min)/2 over the window (fundamental + SPH pressure noise)",
+                                s["cl_amplitude"], f"{ref['cl'][0]}-{ref['cl'][1]}", "informative", None))
             st = s.get("strouhal")
             checks.append(Check("Strouhal number (FFT of Cl)", st, f"{ref['st'][0]}-{ref['st'][1]}",
                                 f"within the band +-{MARGIN:.0%}; frequency resolution "
@@ -136,15 +143,17 @@ def main(argv=None) -> int:
                                  "parts": len(t)},
                      notes=[f"blockage D/H = {D / H:.0%}: Cd measured {s['cd_mean']:.4f}, "
                             f"corrected {cd_u:.4f}", f"window {s['window'][0]:.3g}-{s['window'][1]:.3g} s"],
-                     measured={k: s.get(k) for k in ("cd_mean", "cd_std", "cl_amplitude", "strouhal",
-                                                     "frequency", "window")} | {"cd_unconfined": cd_u})
+                     measured={k: s.get(k) for k in ("cd_mean", "cd_std", "cl_amplitude", "cl_fundamental",
+                                                     "strouhal", "strouhal_fit", "frequency", "window")}
+                     | {"cd_unconfined": cd_u})
         status = max(status, exit_status(checks, a.strict))
-        rows.append((run.dp, s["cd_mean"], cd_u, s["cl_amplitude"], s.get("strouhal"), float(t[-1]), run.out))
+        rows.append((run.dp, s["cd_mean"], cd_u, s.get("cl_fundamental", s["cl_amplitude"]), s.get("strouhal"),
+                     float(t[-1]), run.out))
     if len(rows) >= 2:
         rows.sort(key=lambda r: -r[0])
         first = Path(a.out[0])
         lines = [f"Convergence, Re = {a.re} (blockage {D / H:.0%}; reference Cd {ref['cd'][0]}-{ref['cd'][1]} "
-                 f"unconfined)", "", "| dp [m] | D/dp | t_end [s] | Cd | Cd unconfined | Cl amp. | St |",
+                 f"unconfined)", "", "| dp [m] | D/dp | t_end [s] | Cd | Cd unconfined | Cl amp. (fundamental; Re 20: (max - min)/2) | St |",
                  "|---|---|---|---|---|---|---|"]
         for dp, cdm, cdu, cla, st, te, _ in rows:
             lines.append(f"| {dp:g} | {D / dp:g} | {te:.2f} | {cdm:.4f} | {cdu:.4f} | {cla:.4f} | "
