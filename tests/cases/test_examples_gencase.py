@@ -285,7 +285,7 @@ def test_sinusoid_fit_takes_the_fundamental_out_of_noise():
     noisy = clean + 0.15 * rng.standard_normal(t.size) + 0.02
     f, amp = cm.sinusoid_fit(t, noisy, 0.3, 2.5)
     assert abs(f / f0 - 1.0) < 0.02                    # record of 6 s: 1/T = 0.2 f0
-    assert abs(amp / 0.33 - 1.0) < 0.05
+    assert abs(amp / 0.33 - 1.0) < 0.12                 # 2 sigma: sigma_amp = 0.15 sqrt(2/120) = 6 %
     assert (noisy.max() - noisy.min()) / 2 > 0.5        # what (max - min)/2 would have said
     f, amp = cm.sinusoid_fit(t, clean, 0.3, 2.5)
     assert abs(f / f0 - 1.0) < 1e-3 and abs(amp / 0.33 - 1.0) < 1e-3
