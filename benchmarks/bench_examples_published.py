@@ -4,8 +4,10 @@ memory and its cost per particle-step.
 
 The projection: a finished default-resolution run of the same folder (``--ref EXAMPLE=OUT[:CPU_S]``, e.g. the
 ``out_dp0.05`` that ``make run`` wrote, with its CPU seconds from ``time``) gives the particle-steps of the whole
-run (the sum over its RunPARTs rows of NpSim x Steps); scaled by the particle ratio (dp_ref/dp_pub)^dim (dp_ref from its RunConfig.json) and the
-step ratio dt_def/dt_pub (dt_pub from the short run) they are the published run's particle-steps; divided by the
+run (the sum over its RunPARTs rows of NpSim x Steps, split into boundary and fluid); the boundary part scaled by
+the published gencase's boundary count over the reference's (walls of a fixed number of layers scale as
+dp^-(dim-1)), the fluid part by (dp_ref/dp_pub)^dim (dp_ref from its RunConfig.json), both by the step ratio
+dt_ref/dt_pub (dt_pub from the short run), they are the published run's particle-steps; divided by the
 reference run's rate (particle-steps per CPU second: CPU_S given, or ``--rate-steps K``: its last State resumed
 for K steps on one thread and timed by the CPU clock; else per wall second from its Run.out, an upper bound of
 the time on a shared machine) they are its CPU time on one core. Checked on
@@ -65,12 +67,14 @@ def _inputs(folder: str, dst: Path) -> Path:
     return dst / "Case_Def.xml"
 
 
-def ref_particle_steps(out: str) -> tuple[float, float, float]:
-    """(sum of NpSim x Steps, mean dt [s], wall particle-steps/s of Run.out) of a finished run."""
+def ref_particle_steps(out: str) -> tuple[float, float, float, float, float]:
+    """(sum of NpSim x Steps, mean dt [s], wall particle-steps/s of Run.out, boundary and fluid parts of the sum)
+    of a finished run."""
     path = os.path.join(out, "RunPARTs.csv")
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f, delimiter=";"))
     ps = sum(float(r["NpSim"]) * float(r["Steps"]) for r in rows)
+    psb = sum(float(r["NpbSim"]) * float(r["Steps"]) for r in rows)
     steps = int(sum(float(r["Steps"]) for r in rows))
     tend = float(rows[-1]["TimeStep [s]"])
     wall_rate = float("nan")
@@ -79,7 +83,7 @@ def ref_particle_steps(out: str) -> tuple[float, float, float]:
         for line in open(runout):
             if line.strip().startswith("Particle-steps per second:"):
                 wall_rate = float(line.split(":")[1])
-    return ps, tend / max(steps, 1), wall_rate
+    return ps, tend / max(steps, 1), wall_rate, psb, ps - psb
 
 
 def ref_dp(out: str) -> float:
@@ -87,6 +91,13 @@ def ref_dp(out: str) -> float:
     import json
     with open(os.path.join(out, "RunConfig.json")) as f:
         return float(json.load(f)["constants"]["dp"])
+
+
+def _ref_nb(out: str) -> int:
+    """Boundary particles of a finished run (its processed Case.xml)."""
+    from pysphys.case import load_case
+    xml = next(p for p in Path(out).glob("*.xml") if not p.name.startswith("Run"))
+    return load_case(str(xml)).execution.particles.nb
 
 
 def developed_rate(out: str, steps: int, work: Path, visco: float | None) -> float:
@@ -105,7 +116,7 @@ def developed_rate(out: str, steps: int, work: Path, visco: float | None) -> flo
     for name in (last.name, f"Part_{k}.bi4", "Part_Head.ibi4", "PartOut_000.obi4"):
         if (src / "data" / name).exists():
             shutil.copy2(src / "data" / name, dst / "data" / name)
-    ps, dt_def, _ = ref_particle_steps(out)
+    ps, dt_def, *_ = ref_particle_steps(out)
     rows = list(csv.DictReader(open(src / "RunPARTs.csv", newline=""), delimiter=";"))
     t_last = float(rows[-1]["TimeStep [s]"])
     np_last = float(rows[-1]["NpSim"])
@@ -135,7 +146,7 @@ def bench(folder: str, steps: int, work: Path, visco: float | None) -> dict:
     s = run_case(str(work / folder / "out" / "Case"), str(work / folder / "run"), nsteps=steps, **kw)
     cpu = s.simruntime
     np_mean = 0.5 * (res.blocks.np + s.np_final)
-    return {"example": folder, "dp": dp, "np": res.blocks.np, "np_final": s.np_final, "steps": steps,
+    return {"example": folder, "dp": dp, "np": res.blocks.np, "nb": res.blocks.nb, "np_final": s.np_final, "steps": steps,
             "cpu_per_step": cpu / s.nsteps, "psps_cpu": np_mean * s.nsteps / cpu, "dt": s.time / s.nsteps,
             "gencase_s": tgen, "loop_s": s.simruntime,
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
@@ -162,7 +173,7 @@ def main() -> None:
             proj, refcol, psproj = "no --ref", "", ""
             if n in refs:
                 out, _, cpu_s = refs[n].partition(":")
-                ps, dt_def, wall_rate = ref_particle_steps(out)
+                ps, dt_def, wall_rate, psb, psf = ref_particle_steps(out)
                 if cpu_s:
                     rate, how = ps / float(cpu_s), "CPU, the reference run's own"
                 elif a.rate_steps:
@@ -171,7 +182,10 @@ def main() -> None:
                     rate, how = wall_rate, "wall, upper bound"
                 dp_pub, _, dim, _ = PUBLISHED[n]
                 dp_def = ref_dp(out)
-                ps_pub = ps * (dp_def / dp_pub) ** dim * (dt_def / r["dt"])
+                # boundary particles scale as the published gencase says (walls of a fixed number of layers
+                # scale as dp^-(dim-1)), the fluid as the volume (dp^-dim)
+                nb_def = _ref_nb(out)
+                ps_pub = (psb * r["nb"] / nb_def + psf * (dp_def / dp_pub) ** dim) * (dt_def / r["dt"])
                 hours = ps_pub / rate / 3600.0
                 proj = f"{hours:.2f} h ({how})"
                 refcol = f"{ps:.3g}, {dt_def:.3g}, {rate:.3g}/s"
