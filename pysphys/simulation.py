@@ -438,6 +438,7 @@ class Simulation:
         self.part_dtmax = 0.0
         self.part_steps0 = 0
         self.part_np_new = 0
+        self._bound_rhop_warned = False       # _warn_bound_compression speaks once per run
         self.timings = {k: 0.0 for k in ("neighbours", "interaction", "integration", "inout", "output")}
         self.stopped = ""
         self.runlog: RunOut | None = None
@@ -827,14 +828,11 @@ class Simulation:
         particles vanish) compresses for ever; its pressure then repels anything that comes near
         (doc/integration_findings.md F4). mDBC walls take their density from the ghost node instead.
         """
-        if getattr(self, "_bound_rhop_warned", False):
+        if self._bound_rhop_warned:
             return
         p = self.parts
-        bound = p.kind[:n] != KIND_FLUID
-        if not bound.any():
-            return
         rhop = p.rhop[:n]
-        over = bound & (rhop > self.sc.rhopoutmax)
+        over = (p.kind[:n] != KIND_FLUID) & (rhop > self.sc.rhopoutmax)
         if not over.any():
             return
         self._bound_rhop_warned = True
