@@ -144,10 +144,11 @@ def bench(folder: str, steps: int, work: Path, visco: float | None) -> dict:
     if visco is not None:
         kw["visco"] = visco
     s = run_case(str(work / folder / "out" / "Case"), str(work / folder / "run"), nsteps=steps, **kw)
-    cpu = s.simruntime
+    loop = s.simruntime
     np_mean = 0.5 * (res.blocks.np + s.np_final)
-    return {"example": folder, "dp": dp, "np": res.blocks.np, "nb": res.blocks.nb, "np_final": s.np_final, "steps": steps,
-            "cpu_per_step": cpu / s.nsteps, "psps_cpu": np_mean * s.nsteps / cpu, "dt": s.time / s.nsteps,
+    return {"example": folder, "dp": dp, "np": res.blocks.np, "nb": res.blocks.nb, "np_final": s.np_final,
+            "steps": steps,
+            "loop_per_step": loop / s.nsteps, "psps_short": np_mean * s.nsteps / loop, "dt": s.time / s.nsteps,
             "gencase_s": tgen, "loop_s": s.simruntime,
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
 
@@ -155,7 +156,9 @@ def bench(folder: str, steps: int, work: Path, visco: float | None) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("examples", nargs="*", help="example folders (substring match); default: all")
-    ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--steps", type=int, default=30,
+                    help="steps at the published dp for its time step (the first steps run at a larger dt: "
+                         "08 gave 2.83e-6 s over 20 steps, 2.45e-6 over 100)")
     ap.add_argument("--ref", action="append", default=[], help="EXAMPLE=OUT: a finished default-dp run")
     ap.add_argument("--rate-steps", type=int, default=0,
                     help="measure the reference run's rate by resuming its last state for this many steps")
@@ -190,8 +193,8 @@ def main() -> None:
                 proj = f"{hours:.2f} h ({how})"
                 refcol = f"{ps:.3g}, {dt_def:.3g}, {rate:.3g}/s"
                 psproj = f"{ps_pub:.3g}"
-            print(f"| {n} | {r['dp']:.4g} | {r['np']} → {r['np_final']} | {r['cpu_per_step']:.3g}, "
-                  f"{r['psps_cpu']:.3g} | {r['dt']:.3g} | {r['rss_mb']:.0f} | {refcol} | {psproj} | {proj} |",
+            print(f"| {n} | {r['dp']:.4g} | {r['np']} → {r['np_final']} | {r['loop_per_step']:.3g}, "
+                  f"{r['psps_short']:.3g} | {r['dt']:.3g} | {r['rss_mb']:.0f} | {refcol} | {psproj} | {proj} |",
                   flush=True)
 
 
