@@ -11,8 +11,9 @@ dt_ref/dt_pub (dt_pub from the short run), they are the published run's particle
 reference run's rate (particle-steps per CPU second: CPU_S given, or ``--rate-steps K``: its last State resumed
 for K steps on one thread and timed by the CPU clock; else per wall second from its Run.out, an upper bound of
 the time on a shared machine) they are its CPU time on one core. Checked on
-08_ImpingingJet: 1.47e8 particle-steps at dp 0.001 projected 1.00e9 at dp 0.0005, the run made 0.999e9; its
-rate per CPU second was 5.4e5 at dp 0.001 and 5.9e5 at 0.0005. The short run's own rate is printed too, but
+08_ImpingingJet: 1.47e8 particle-steps at dp 0.001 projected 8.7e8 at dp 0.0005 (0.39 h of CPU), the run made
+9.99e8 (0.47 h); its rate per CPU second was 5.4e5 at dp 0.001 and 5.9e5 at 0.0005. 04_Waves2D: projected 1.2 h,
+the run took 1.35 h. The short run's own rate is printed too, but
 inlets that fill an empty domain start with few neighbours and run several times faster than the filled run:
 it is not used for the projection.
 
@@ -41,16 +42,16 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 EX = REPO / "examples" / "inletoutlet"
 
-#: folder -> (published dp, default dp, dimension, extra solver options)
+#: folder -> (published dp, dimension)
 PUBLISHED = {
-    "01_FlowCylinder": (0.01, 0.02, 2, {}),
-    "02_OpenChannel": (1.0 / 13.0, 0.05, 2, {}),
-    "03_ReverseFlow": (0.025, 0.05, 2, {}),
-    "04_Waves2D": (0.01, 0.02, 2, {}),
-    "05_ShapesInlet3D": (0.02, 0.04, 3, {}),
-    "06_Box4Inlet3D": (0.05, 0.1, 3, {}),
-    "07_CurrentHull": (0.01, 0.05, 3, {}),
-    "08_ImpingingJet": (0.0005, 0.001, 2, {}),
+    "01_FlowCylinder": (0.01, 2),
+    "02_OpenChannel": (1.0 / 13.0, 2),
+    "03_ReverseFlow": (0.025, 2),
+    "04_Waves2D": (0.01, 2),
+    "05_ShapesInlet3D": (0.02, 3),
+    "06_Box4Inlet3D": (0.05, 3),
+    "07_CurrentHull": (0.01, 3),
+    "08_ImpingingJet": (0.0005, 2),
 }
 
 
@@ -67,12 +68,15 @@ def _inputs(folder: str, dst: Path) -> Path:
     return dst / "Case_Def.xml"
 
 
-def ref_particle_steps(out: str) -> tuple[float, float, float, float, float]:
+def _runparts(out: str) -> list[dict]:
+    """The rows of a finished run's RunPARTs.csv."""
+    with open(os.path.join(out, "RunPARTs.csv"), newline="") as f:
+        return list(csv.DictReader(f, delimiter=";"))
+
+
+def ref_particle_steps(rows: list[dict], out: str) -> tuple[float, float, float, float, float]:
     """(sum of NpSim x Steps, mean dt [s], wall particle-steps/s of Run.out, boundary and fluid parts of the sum)
-    of a finished run."""
-    path = os.path.join(out, "RunPARTs.csv")
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f, delimiter=";"))
+    of a finished run, from its RunPARTs rows."""
     ps = sum(float(r["NpSim"]) * float(r["Steps"]) for r in rows)
     psb = sum(float(r["NpbSim"]) * float(r["Steps"]) for r in rows)
     steps = int(sum(float(r["Steps"]) for r in rows))
@@ -100,7 +104,7 @@ def _ref_nb(out: str) -> int:
     return load_case(str(xml)).execution.particles.nb
 
 
-def developed_rate(out: str, steps: int, work: Path, visco: float | None) -> float:
+def developed_rate(out: str, rows: list[dict], dt_ref: float, steps: int, work: Path, visco: float | None) -> float:
     """Particle-steps per CPU second of the reference run in its developed state: a copy of its last State is
     resumed for about ``steps`` steps on one thread, timed by this process's CPU clock."""
     import shutil
@@ -116,12 +120,10 @@ def developed_rate(out: str, steps: int, work: Path, visco: float | None) -> flo
     for name in (last.name, f"Part_{k}.bi4", "Part_Head.ibi4", "PartOut_000.obi4"):
         if (src / "data" / name).exists():
             shutil.copy2(src / "data" / name, dst / "data" / name)
-    ps, dt_def, *_ = ref_particle_steps(out)
-    rows = list(csv.DictReader(open(src / "RunPARTs.csv", newline=""), delimiter=";"))
     t_last = float(rows[-1]["TimeStep [s]"])
     np_last = float(rows[-1]["NpSim"])
     casebase = str(next(p for p in dst.glob("*.xml") if not p.name.startswith("Run"))).removesuffix(".xml")
-    kw = dict(threads=1, progress=False, resume=True, tmax=t_last + steps * dt_def, tout=1e9)
+    kw = dict(threads=1, progress=False, resume=True, tmax=t_last + steps * dt_ref, tout=1e9)
     if visco is not None:
         kw["visco"] = visco
     c0 = time.process_time()
@@ -134,22 +136,20 @@ def developed_rate(out: str, steps: int, work: Path, visco: float | None) -> flo
 def bench(folder: str, steps: int, work: Path, visco: float | None) -> dict:
     from pysphys.gencase import run_gencase
     from pysphys.simulation import run_case
-    dp, _, _, opts = PUBLISHED[folder]
+    dp, _ = PUBLISHED[folder]
     xml = _inputs(folder, work / folder)
     t0 = time.perf_counter()
     res = run_gencase(str(xml), str(work / folder / "out" / "Case"), dp=dp)
     tgen = time.perf_counter() - t0
     # the engine times its own loop (set-up, numba compilation and the first Part excluded)
-    kw = dict(no_parts=True, threads=1, progress=False, **opts)
+    kw = dict(no_parts=True, threads=1, progress=False)
     if visco is not None:
         kw["visco"] = visco
     s = run_case(str(work / folder / "out" / "Case"), str(work / folder / "run"), nsteps=steps, **kw)
     loop = s.simruntime
     np_mean = 0.5 * (res.blocks.np + s.np_final)
-    return {"example": folder, "dp": dp, "np": res.blocks.np, "nb": res.blocks.nb, "np_final": s.np_final,
-            "steps": steps,
+    return {"dp": dp, "np": res.blocks.np, "nb": res.blocks.nb, "np_final": s.np_final, "gencase_s": tgen,
             "loop_per_step": loop / s.nsteps, "psps_short": np_mean * s.nsteps / loop, "dt": s.time / s.nsteps,
-            "gencase_s": tgen, "loop_s": s.simruntime,
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
 
 
@@ -159,7 +159,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=30,
                     help="steps at the published dp for its time step (the first steps run at a larger dt: "
                          "08 gave 2.83e-6 s over 20 steps, 2.45e-6 over 100)")
-    ap.add_argument("--ref", action="append", default=[], help="EXAMPLE=OUT: a finished default-dp run")
+    ap.add_argument("--ref", action="append", default=[], help="EXAMPLE=OUT[:CPU_S]: a finished default-dp run (and its CPU seconds)")
     ap.add_argument("--rate-steps", type=int, default=0,
                     help="measure the reference run's rate by resuming its last state for this many steps")
     ap.add_argument("--visco", type=float, help="override Visco (01 at Re 100: 0.002, Re 200: 0.001)")
@@ -176,14 +176,16 @@ def main() -> None:
             proj, refcol, psproj = "no --ref", "", ""
             if n in refs:
                 out, _, cpu_s = refs[n].partition(":")
-                ps, dt_def, wall_rate, psb, psf = ref_particle_steps(out)
+                rows = _runparts(out)
+                ps, dt_def, wall_rate, psb, psf = ref_particle_steps(rows, out)
                 if cpu_s:
                     rate, how = ps / float(cpu_s), "CPU, the reference run's own"
                 elif a.rate_steps:
-                    rate, how = developed_rate(out, a.rate_steps, Path(tmp), a.visco), "CPU, developed state"
+                    rate = developed_rate(out, rows, dt_def, a.rate_steps, Path(tmp), a.visco)
+                    how = "CPU, developed state"
                 else:
                     rate, how = wall_rate, "wall, upper bound"
-                dp_pub, _, dim, _ = PUBLISHED[n]
+                dp_pub, dim = PUBLISHED[n]
                 dp_def = ref_dp(out)
                 # boundary particles scale as the published gencase says (walls of a fixed number of layers
                 # scale as dp^-(dim-1)), the fluid as the volume (dp^-dim)
