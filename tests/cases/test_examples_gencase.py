@@ -255,13 +255,19 @@ def test_tutorial_case_validates_and_generates(tmp_path):
     assert _count(res, "bound", 0) == _count(res, "bound", 2) == 4 * 111    # bottom and top walls
 
 
-def test_validate_helpers_on_analytic_signals():
-    """The signal helpers the validate.py scripts use: height and period of a known wave."""
+def _common_module():
+    """examples/inletoutlet/_common.py, the validate.py scripts' helpers, imported by path."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("_common_examples", EXAMPLES / "_common.py")
     cm = importlib.util.module_from_spec(spec)
     sys.modules["_common_examples"] = cm               # dataclasses need the module registered
     spec.loader.exec_module(cm)
+    return cm
+
+
+def test_validate_helpers_on_analytic_signals():
+    """The signal helpers the validate.py scripts use: height and period of a known wave."""
+    cm = _common_module()
     t = np.linspace(0.0, 12.0, 6001)
     s = 0.27 + 0.03 * np.cos(2 * np.pi * t / 1.2 + 0.3) + 0.004 * np.cos(4 * np.pi * t / 1.2 + 0.6)
     assert np.isclose(cm.zero_crossing_period(t, s), 1.2, rtol=1e-3)
@@ -273,11 +279,7 @@ def test_validate_helpers_on_analytic_signals():
 
 def test_sinusoid_fit_takes_the_fundamental_out_of_noise():
     """The Cl-amplitude estimator of 01's validate.py: a 0.33 sinusoid at St 0.164 under spiky noise."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("_common_examples", EXAMPLES / "_common.py")
-    cm = importlib.util.module_from_spec(spec)
-    sys.modules["_common_examples"] = cm
-    spec.loader.exec_module(cm)
+    cm = _common_module()
     rng = np.random.default_rng(3)
     t = np.arange(6.0, 12.0, 0.05)
     f0 = 0.164 * 1.0 / 0.2
