@@ -54,6 +54,8 @@ def _prepare(folder: str, tmp_path: Path) -> Path:
     if folder == "04_Waves2D":
         subprocess.run([sys.executable, "make_waves.py", "--out", str(dst / "waves.csv")], cwd=dst, check=True,
                        capture_output=True)
+        subprocess.run([sys.executable, "make_waves.py", "--grid", str(dst / "waves_grid.csv"), "--tmax", "1"],
+                       cwd=dst, check=True, capture_output=True)
     return dst
 
 
@@ -222,6 +224,47 @@ def test_make_waves_dispersion_flux_and_table(tmp_path):
     # second-order elevation: crest-to-trough height stays H
     eta = mw.eta_stokes2(0.0, np.linspace(0, T, 2001), H, T, d)
     assert np.isclose(eta.max() - eta.min(), H, rtol=1e-3)
+
+
+def test_make_waves_velocity_grid(tmp_path):
+    """waves_grid.csv holds the Stokes wave's u(x, z, t) at its nodes, as pysphys reads it back, and carries
+    the progressive wave's flux and no mean flux after the ramp."""
+    from pysphys.boundaries.inout.impose import GRID_DSPH, grid_velocity, read_gridveldata
+    mw = _import_from("04_Waves2D", "make_waves")
+    T, d, H = 1.2, 0.27, 0.06
+    k = mw.wavenumber(T, d)
+    w = 2 * np.pi / T
+    path = tmp_path / "g.csv"
+    mw.write_grid(path, H, T, d, tmax=6.0, dt=0.01, ramp=2.0, x0=-0.4, dpx=0.04, nx=11, dpz=0.02, nz=21)
+    g = read_gridveldata(str(path))
+    assert g.layout == GRID_DSPH and g.vel.shape == (601, 11, 21, 2)
+    assert np.allclose(g.xs, 0.04 * np.arange(11)) and np.allclose(g.zs, 0.02 * np.arange(21))
+    assert np.all(g.vel[0] == 0.0) and np.all(g.vel[..., 1] == 0.0)       # from rest; velx only
+    # a node after the ramp: u1 + u2 + the return current (the grid origin is gridposzero x = -0.4)
+    it, ix, iz = 500, 7, 9                                                  # t = 5 s, x = -0.12 m, z = 0.18 m
+    u1, u2 = mw.stokes2_u(-0.4 + 0.04 * ix, 0.02 * iz, 5.0, H, T, d)
+    ur = mw.return_current(H, T, d)
+    assert np.isclose(ur, -(H * H / 8) * w / np.tanh(k * d) / d, rtol=1e-12)
+    assert np.isclose(g.vel[it, ix, iz, 0], u1 + u2 + ur, atol=1e-6)
+    # the solver's interpolation between nodes (gridposzero shifts the particle position)
+    v = grid_velocity(g.times, g.xs, g.zs, g.vel, 5.005, np.array([-0.1 + 0.4]), np.array([0.19]), g.layout)
+    u1, u2 = mw.stokes2_u(-0.1, 0.19, 5.005, H, T, d)
+    assert abs(v[0, 0] - (u1 + u2 + ur)) < 2e-3 * 0.2                       # 0.2 % of the amplitude
+    # depth integral at x = 0 over a period after the ramp: first harmonic = the progressive wave's flux
+    # (w/k)(H/2) (no evanescent part to feed), and the mean flux through the moving surface d + eta is zero
+    t = np.linspace(3 * T, 4 * T, 241)[:-1]
+    zq = np.linspace(0.0, d, 2001)
+    q_still = np.array([np.trapezoid(sum(mw.stokes2_u(0.0, zq, ti, H, T, d)) + ur, zq) for ti in t])
+    q1 = 2 * np.mean(q_still * np.cos(w * t))
+    assert np.isclose(q1, w / k * H / 2, rtol=1e-4)
+    eta = mw.eta_stokes2(0.0, t, H, T, d)
+    u_top = np.array([sum(mw.stokes2_u(0.0, d, ti, H, T, d)) + ur for ti in t])
+    q_mean = np.mean(q_still + u_top * eta)                                 # to second order in H
+    assert abs(q_mean) < 2e-2 * (H * H / 8) * w / np.tanh(k * d)
+    # the command line writes the same grid as the function
+    out = tmp_path / "cli.csv"
+    mw.main(["--grid", str(out), "--tmax", "6"])
+    assert out.read_text().splitlines()[2:] == path.read_text().splitlines()[2:]
 
 
 def test_make_hull_wigley_mesh():

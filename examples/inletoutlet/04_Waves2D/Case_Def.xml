@@ -3,12 +3,13 @@
   pysphys example 04_Waves2D: regular waves made by a velocity inlet (2-D flume with a beach).
 
   Still-water depth d = 0.27 m over a flat bed from the inlet (x = 0) to x = 6 m, then a 1:5 beach
-  up to x = 8.5 m where the waves break. The inlet replays u(t) from waves.csv, written by
-  make_waves.py from second-order Stokes theory for H = 0.06 m, T = 1.2 s (L = 1.71 m, kd = 0.99):
-  a depth-uniform speed, i.e. a piston wavemaker (stroke from Biesel's transfer function) plus the
-  second-order flux, ramped up over the first two periods. Its level is measured from the fluid
-  (the zone's reference points reach z = 0.4 m so the crests fit) and the buffer density is
-  hydrostatic under that level.
+  up to x = 8.5 m where the waves break. The inlet imposes the horizontal velocity of the second-order
+  Stokes wave H = 0.06 m, T = 1.2 s (L = 1.71 m, kd = 0.99) over its buffer, interpolated from the grid
+  waves_grid.csv that make_waves.py writes (u(x, z, t) plus the return current, ramped up over the first
+  two periods). Its level is measured from the fluid (the zone's reference points reach z = 0.4 m so the
+  crests fit) and the buffer density is extrapolated from the fluid.
+  Case_Def_piston.xml is the talk's form of the same case: one speed over the depth from waves.csv
+  (a piston wavemaker) and a hydrostatic buffer density; README compares the two.
   Check (validate.py): wave height and period at gauges x = 1, 2, 3 m within 5 % of H and T.
   Published resolution dp = 0.01 m (6 particles over the wave height); `make run` uses DP=0.02.
 -->
@@ -84,10 +85,11 @@
                     <zone2d>
                         <particles mkfluid="1" direction="right" />
                     </zone2d>
-                    <imposevelocity mode="1">
-                        <velocityfile file="waves.csv" comment="time;v written by make_waves.py" />
+                    <imposevelocity mode="3" comment="the Stokes wave's own u(x, z, t) over the buffer">
+                        <gridveldata file="waves_grid.csv" comment="written by make_waves.py --grid" />
+                        <gridposzero x="-0.4" z="0" />
                     </imposevelocity>
-                    <imposerhop mode="1" />
+                    <imposerhop mode="2" comment="extrapolated from the fluid: the wave's dynamic pressure (hydrostatic under the level is not)" />
                     <imposezsurf mode="2">
                         <remove value="true" />
                         <zsurf0 value="#Depth" units_comment="m" />

@@ -42,6 +42,17 @@ def _each_height(s: np.ndarray) -> list[float]:
     return [float(s[a:b + 1].max() - s[a:b + 1].min()) for a, b in zip(idx[:-1], idx[1:])]
 
 
+def harmonics(t: np.ndarray, s: np.ndarray, period: float) -> tuple[float, float]:
+    """Amplitudes [m] of the first and second harmonics of s(t) (least squares at 1/period and 2/period with a
+    mean). A Stokes wave has a1 = H/2 and the bound a2 of eta_stokes2; a free second harmonic shed by the
+    wavemaker travels slower than the bound one, so a2 then beats along the flume (and so does the
+    crest-to-trough height, by up to +-2 a2_free, while a1 does not)."""
+    w = 2.0 * np.pi / period
+    a = np.c_[np.ones_like(t), np.cos(w * t), np.sin(w * t), np.cos(2 * w * t), np.sin(2 * w * t)]
+    c = np.linalg.lstsq(a, s, rcond=None)[0]
+    return float(np.hypot(c[1], c[2])), float(np.hypot(c[3], c[4]))
+
+
 def viscous_decay(out: Path, h: float, c0: float, k: float, cg: float) -> tuple[float | None, str]:
     """Spatial amplitude decay rate [1/m] that the run's viscosity gives a progressive wave, 2 nu k^2 / c_g.
 
@@ -85,6 +96,9 @@ def main(argv=None) -> int:
     windows = []
     heights = []
     each = []                           # the crest-to-trough height of each wave in the window [m]
+    harm = []                           # (a1, a2) per gauge [m]
+    th = np.linspace(0.0, T, 2001)
+    a2_bound = harmonics(th, eta_stokes2(0.0, th, H, T, DEPTH), T)[1]
     for j, x in enumerate(xs):
         t0 = a.tstart if a.tstart is not None else 2 * T + x / cg + T
         t1 = min(float(t[-1]), (2 * XSHORE - x) / cg)
@@ -97,6 +111,7 @@ def main(argv=None) -> int:
             checks.append(Check(f"wave period at x = {x:g} m", None, T, "not decided", None))
             heights.append(float("nan"))
             each.append([])
+            harm.append((float("nan"), float("nan")))
             continue
         hm = wave_height(t[m], el[m, j])
         tm = zero_crossing_period(t[m], el[m, j])
@@ -107,13 +122,21 @@ def main(argv=None) -> int:
                             within(hm, H, 0.05)))
         checks.append(Check(f"wave period at x = {x:g} m [s]", tm, T, f"within 5 % ({win})",
                             within(tm, T, 0.05)))
+        a1, a2 = harmonics(t[m], el[m, j], T)
+        harm.append((a1, a2))
+        checks.append(Check(f"first harmonic at x = {x:g} m [m]", a1, H / 2, "informative (what the inlet "
+                            "made, without the free second harmonic's beat)", None))
+        checks.append(Check(f"second harmonic at x = {x:g} m [m]", a2, a2_bound, "informative (bound Stokes "
+                            "value; a free one beats about it along x)", None))
     r = run.head.run
     c0 = float(np.sqrt(r.b * r.gamma / r.rhop0))
     gpred, nu_how = viscous_decay(run.out, float(r.h), c0, k, cg)
     hx = np.array(heights)
     ok = np.isfinite(hx)
     measured = {"gauges_x": xs, "heights": heights, "heights_each": each, "c0": c0, "h": float(r.h),
-                "decay_predicted_per_m": gpred, "viscosity": nu_how}
+                "decay_predicted_per_m": gpred, "viscosity": nu_how,
+                "first_harmonic": [h[0] for h in harm], "second_harmonic": [h[1] for h in harm],
+                "second_harmonic_bound": a2_bound}
     notes = [f"theory: H = {H} m, T = {T} s, d = {DEPTH} m, L = {2 * np.pi / k:.3f} m, c_g = {cg:.3f} m/s"]
     if ok.sum() >= 2:
         slope, icpt = np.polyfit(np.asarray(xs)[ok], np.log(hx[ok]), 1)

@@ -1,0 +1,117 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  pysphys example 04_Waves2D: regular waves made by a velocity inlet (2-D flume with a beach).
+
+  Still-water depth d = 0.27 m over a flat bed from the inlet (x = 0) to x = 6 m, then a 1:5 beach
+  up to x = 8.5 m where the waves break. The inlet replays u(t) from waves.csv, written by
+  make_waves.py from second-order Stokes theory for H = 0.06 m, T = 1.2 s (L = 1.71 m, kd = 0.99):
+  a depth-uniform speed, i.e. a piston wavemaker (stroke from Biesel's transfer function) plus the
+  second-order flux, ramped up over the first two periods. Its level is measured from the fluid
+  (the zone's reference points reach z = 0.4 m so the crests fit) and the buffer density is
+  hydrostatic under that level.
+  Check (validate.py): wave height and period at gauges x = 1, 2, 3 m within 5 % of H and T.
+  Published resolution dp = 0.01 m (6 particles over the wave height); `make run` uses DP=0.02.
+-->
+<case>
+    <casedef>
+        <constantsdef>
+            <gravity x="0" y="0" z="-9.81" />
+            <rhop0 value="1000" />
+            <rhopgradient value="2" />
+            <hswl value="0.27" auto="false" comment="the still-water depth; auto would take the inlet template's top, 0.4 m" />
+            <gamma value="7" />
+            <speedsystem value="0" auto="true" />
+            <coefsound value="20" comment="c0 = 20 sqrt(g d), about 33 m/s" />
+            <speedsound value="0" auto="true" />
+            <coefh value="1.2" />
+            <cflnumber value="0.2" />
+        </constantsdef>
+        <mkconfig boundcount="240" fluidcount="9">
+            <mkorientfluid mk="0" orient="Xyz" />
+        </mkconfig>
+        <geometry>
+            <predefinition>
+                <newvarcte Depth="0.27" Xbeach="6.0" Xend="8.5" Slope="0.2" />
+            </predefinition>
+            <definition dp="0.01" units_comment="m">
+                <pointmin x="-0.6" y="0" z="-0.2" />
+                <pointmax x="9" y="0" z="1" />
+            </definition>
+            <commands>
+                <mainlist>
+                    <setdrawmode mode="full" />
+                    <!-- still water over the whole flume; the beach drawn later takes its part back -->
+                    <setmkfluid mk="0" />
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="-1" z="0" />
+                        <size x="#Xend" y="2" z="#Depth" />
+                    </drawbox>
+                    <!-- inlet template: the plane x = 0, 0.4 m high (above the crests) -->
+                    <setmkfluid mk="1" />
+                    <drawbox>
+                        <boxfill>left</boxfill>
+                        <point x="0" y="-1" z="0" />
+                        <size x="0.1" y="2" z="0.4" />
+                    </drawbox>
+                    <!-- flat bed, 4 layers (2h = 3.4 dp with coefh 1.2), running under the inlet buffer -->
+                    <setmkbound mk="0" />
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="-0.5" y="-1" z="#-4*Dp" />
+                        <size x="#Xend+0.5" y="2" z="#3*Dp" />
+                    </drawbox>
+                    <!-- the beach: the profile from the toe up the 1:5 slope, closed down to its
+                         lowest point (a solid wedge) -->
+                    <drawbeach>
+                        <point x="#Xbeach" y="0" z="#-Dp" />
+                        <point x="#Xend" y="0" z="#(Xend-Xbeach)*Slope-Dp" />
+                        <point x="#Xend" y="0" z="#-Dp" />
+                    </drawbeach>
+                </mainlist>
+            </commands>
+        </geometry>
+    </casedef>
+    <execution>
+        <special>
+            <inout>
+                <memoryresize size0="2" size="4" />
+                <determlimit value="1e+3" />
+                <inoutzone>
+                    <refilling value="2" />
+                    <inputtreatment value="1" />
+                    <layers value="8" />
+                    <zone2d>
+                        <particles mkfluid="1" direction="right" />
+                    </zone2d>
+                    <imposevelocity mode="1">
+                        <velocityfile file="waves.csv" comment="time;v written by make_waves.py" />
+                    </imposevelocity>
+                    <imposerhop mode="1" />
+                    <imposezsurf mode="2">
+                        <remove value="true" />
+                        <zsurf0 value="#Depth" units_comment="m" />
+                    </imposezsurf>
+                </inoutzone>
+            </inout>
+        </special>
+        <parameters>
+            <parameter key="StepAlgorithm" value="2" />
+            <parameter key="Kernel" value="2" />
+            <!-- water's laminar viscosity; the talk's case has artificial alpha = 0.01, whose nu = alpha h c0 / 8
+                 (1.4e-3 m^2/s at DP = 0.02) damps the wave by 3.4 %/m (README) -->
+            <parameter key="ViscoTreatment" value="3" />
+            <parameter key="Visco" value="1e-6" units_comment="m^2/s" />
+            <parameter key="ViscoBoundFactor" value="0" />
+            <parameter key="DensityDT" value="2" />
+            <parameter key="DensityDTvalue" value="0.1" />
+            <parameter key="Shifting" value="0" />
+            <parameter key="TimeMax" value="10" units_comment="s" />
+            <parameter key="TimeOut" value="0.02" units_comment="s" />
+            <simulationdomain>
+                <posmin x="default" y="default" z="default" />
+                <posmax x="default" y="default" z="default + 50%" />
+            </simulationdomain>
+        </parameters>
+    </execution>
+</case>
