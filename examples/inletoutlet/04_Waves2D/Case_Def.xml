@@ -93,6 +93,10 @@
                     <imposezsurf mode="2">
                         <remove value="true" />
                         <zsurf0 value="#Depth" units_comment="m" />
+                        <!-- the measured level sits about dp/2 above the water (the 2-D kernel-sum limit 0.4 lies above
+                             the top particles' surface: buffer 0.281 m deep for d = 0.27 m at DP 0.02); subtract it, as
+                             DualSPHysics' legacy gauge did (v5.4's default is 0) -->
+                        <zsurffit valuedp="0.5" />
                     </imposezsurf>
                 </inoutzone>
             </inout>
