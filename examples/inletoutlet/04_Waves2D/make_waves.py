@@ -145,8 +145,7 @@ def write_grid(path, height: float, period: float, depth: float, tmax: float, dt
                 f"gridposzero x={x0} z=0\n")
         f.write("fmtversion;grid_dpx;grid_dpz;grid_nx;grid_nz;vars\n")
         f.write(f"1;{dpx};{dpz};{nx};{nz};velx\n")
-        for ti in t:
-            r = float(_ramp(np.array([ti]), period, ramp)[0])
+        for ti, r in zip(t, _ramp(t, period, ramp)):
             u1, u2 = stokes2_u(X, Z, ti, height, period, depth)
             u = r * u1 + r * r * (u2 + ur)
             f.write(f"{ti:.4f};" + ";".join(f"{v:.6f}" for v in u.ravel()) + "\n")
