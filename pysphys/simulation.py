@@ -22,8 +22,8 @@ t += dt → re-sort → open boundaries (``inout_zsurf_update`` → ``inout_comp
 
 Outputs (DualSPHysics layout): ``OUT/data/Part_XXXX.bi4`` at every TimeOut (Part_0000 = initial state),
 ``OUT/data/PartOut_000.obi4``, ``OUT/Run.out``, ``OUT/RunPARTs.csv``, ``OUT/Run.csv``, ``OUT/RunConfig.json``;
-``OUT/vtk/PartAll_XXXX.vtk`` with ``vtk=True``. Next to every Part, ``OUT/data/State_XXXX.npz`` (atomic)
-holds the whole state (all particle arrays including the Verlet n−1 arrays and τ, dt, counters, the
+``OUT/vtk/PartAll_XXXX.vtk`` with ``vtk=True``. Next to every Part, ``OUT/data/State_XXXX.npz`` (atomic;
+the newest two are kept, ``RunOptions.keep_states``) holds the whole state (all particle arrays including the Verlet n−1 arrays and τ, dt, counters, the
 open-boundary state), so :meth:`Simulation.resume` continues a killed run and ends with the same state.
 """
 
@@ -113,6 +113,9 @@ class RunOptions:
     progress: bool | None = None     # None: when stderr is a terminal
     command_line: str | None = None
     csvsep: str = ";"
+    #: how many of the newest ``State_XXXX.npz`` to keep (0: all). A State holds every particle array and the
+    #: open-boundary state (10-20 times a Part file); resume needs only the newest, the one before it is spare.
+    keep_states: int = 2
 
 
 #: command-line option (RunOptions field) → Parameters key it overrides, with its type.
@@ -853,7 +856,30 @@ class Simulation:
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
+        self._prune_states()
         return path
+
+    def _prune_states(self) -> None:
+        """Delete the States older than the newest ``keep_states`` (RunOptions), counted back from this Part.
+
+        States of later Parts (left by a killed run that this one resumed from an earlier Part) are not
+        touched: the resumed run overwrites them as it gets there.
+        """
+        keep = int(self.opt.keep_states)
+        if keep <= 0:
+            return
+        last_old = self.ipart - keep
+        for name in os.listdir(self.dirdata):
+            if name.startswith("State_") and name.endswith(".npz"):
+                try:
+                    k = int(name[6:-4])
+                except ValueError:
+                    continue
+                if k <= last_old:
+                    try:
+                        os.remove(os.path.join(self.dirdata, name))
+                    except FileNotFoundError:
+                        pass
 
     def _restore(self, d: dict) -> None:
         sc = json.loads(str(d["scalars_json"]))

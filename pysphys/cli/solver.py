@@ -92,12 +92,14 @@ def _command_line(ctx: click.Context) -> str:
 @click.option("--no-parts", is_flag=True, help="Write no Part files (benchmarks).")
 @click.option("--vtk", is_flag=True, help="Also write OUT/vtk/PartAll_XXXX.vtk.")
 @click.option("--resume", is_flag=True, help="Continue from the last complete Part in OUT.")
+@click.option("--keep-states", type=click.IntRange(min=0), default=2, show_default=True,
+              help="Resume states (OUT/data/State_XXXX.npz) kept: the newest N; 0 keeps one per Part.")
 @click.option("--csvsep", type=click.Choice([";", ","]), default=";", show_default=True, help="CSV separator.")
 @click.option("-q", "--quiet", is_flag=True, help="Only warnings and errors.")
 @click.option("-v", "--verbose", is_flag=True, help="More messages.")
 @handle_errors
 def solver(casebase, out_dir, tmax, tout, cfl, dtfixed, visco, kernel, step, ddt, shifting, rhopout, threads,
-           nsteps, no_parts, vtk, resume, csvsep, quiet, verbose):
+           nsteps, no_parts, vtk, resume, keep_states, csvsep, quiet, verbose):
     """Run OUT/CASE.xml + OUT/CASE.bi4 (written by gencase) and write the results to OUT.
 
     \b
@@ -111,7 +113,7 @@ def solver(casebase, out_dir, tmax, tout, cfl, dtfixed, visco, kernel, step, ddt
     from ..simulation import run_case
     opts = dict(tmax=tmax, tout=tout, cfl=cfl, dtfixed=dtfixed, visco=visco, kernel=kernel, step=step,
                 rhopout=rhopout, threads=threads, nsteps=nsteps, no_parts=no_parts, vtk=vtk, resume=resume,
-                csvsep=csvsep, command_line=_command_line(click.get_current_context()))
+                keep_states=keep_states, csvsep=csvsep, command_line=_command_line(click.get_current_context()))
     if ddt is not None:
         opts["ddt"], opts["ddtvalue"] = ddt
     if shifting is not None:

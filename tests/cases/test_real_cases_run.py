@@ -151,6 +151,7 @@ def run_real(name: str, dp: float, tmp: Path, **opts):
     res = run_gencase(str(path), str(tmp / "Case"), dp=dp)
     t1 = time.perf_counter()
     opts.setdefault("progress", False)
+    opts.setdefault("keep_states", 0)      # the checks below read the State of every Part
     summary = run_case(str(tmp / "Case"), str(tmp / "out"), **opts)
     t2 = time.perf_counter()
     case = load_case(str(tmp / "Case.xml"))

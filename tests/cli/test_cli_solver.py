@@ -51,6 +51,7 @@ def test_solver_runs_and_writes_dualsphysics_layout(case, tmp_path):
     assert [int(r["Part"]) for r in rows] == [0, 1, 2, 3]
     assert sum(int(r["Steps"]) for r in rows) == p3.step
     assert len(list((out / "vtk").glob("PartAll_*.vtk"))) == 4
+    assert sorted(f.name for f in data.glob("State_*.npz")) == ["State_0002.npz", "State_0003.npz"]
     text = (out / "Run.out").read_text()
     assert "Part_0003" in text and "Steps of simulation" in text and "DTs adjusted to DtMin" in text
     import json
@@ -77,6 +78,13 @@ def test_terminate_file_and_resume(case, tmp_path):
     b = read_part(list_parts(out / "data")[-1][1])
     assert a.step == b.step
     np.testing.assert_array_equal(a.pos, b.pos)
+    # --keep-states: 1 keeps the newest State only, 0 one per Part
+    for keep, names in (("1", ["State_0003.npz"]), ("0", [f"State_{k:04d}.npz" for k in range(4)])):
+        o = tmp_path / f"keep{keep}"
+        r = CliRunner().invoke(main, ["solver", str(case / "Case"), str(o), "--tmax", "0.03", "--tout", "0.01", "-q",
+                                      "--keep-states", keep])
+        assert r.exit_code == 0, r.output
+        assert sorted(f.name for f in (o / "data").glob("State_*.npz")) == names
 
 
 def test_overrides_and_bad_input(case, tmp_path):

@@ -27,7 +27,7 @@ def _state(out):
 def test_resume_gives_the_same_final_state(tmp_path, step):
     dp = 0.05
     tmax, tout = 0.06, 0.02
-    kw = dict(tmax=tmax, tout=tout, threads=2)
+    kw = dict(tmax=tmax, tout=tout, threads=2, keep_states=0)   # every State kept: the kill is faked by deleting
 
     def case():
         parts, run, params, dom = dambreak_2d(dp)
@@ -127,7 +127,7 @@ def _inout_channel():
 
 def test_resume_with_open_boundaries(tmp_path):
     pytest.importorskip("pysphys.boundaries.inout.testing")
-    kw = dict(tmax=0.06, tout=0.02, threads=1)
+    kw = dict(tmax=0.06, tout=0.02, threads=1, keep_states=0)
     ref = str(tmp_path / "ref")
     parts, run, params, dom, cfg = _inout_channel()
     s_ref = simulate(parts, run, params, ref, domain=dom, inout=cfg, **kw)
@@ -150,3 +150,33 @@ def test_resume_with_open_boundaries(tmp_path):
     with open(os.path.join(ref, "Run.out")) as f:
         text = f.read()
     assert "InOut configuration:" in text and "Zone 1" in text
+
+
+def test_states_pruned_to_the_newest_two_and_a_killed_run_still_resumes(tmp_path):
+    """By default only the newest two States stay on disk (each holds every particle array); a run killed
+    after its second-to-last Part resumes from the spare one and ends in the uninterrupted run's state."""
+    kw = dict(tmax=0.05, tout=0.01, threads=1)
+    ref = str(tmp_path / "ref")
+    parts, run, params, dom = dambreak_2d(0.1)
+    s_ref = simulate(parts, run, params, ref, domain=dom, **kw)
+    assert s_ref.nparts == 6
+    states = sorted(f for f in os.listdir(os.path.join(ref, "data")) if f.startswith("State_"))
+    assert states == ["State_0004.npz", "State_0005.npz"]
+    # keep_states=0 keeps one State per Part
+    every = str(tmp_path / "every")
+    parts, run, params, dom = dambreak_2d(0.1)
+    simulate(parts, run, params, every, domain=dom, keep_states=0, **kw)
+    assert len([f for f in os.listdir(os.path.join(every, "data")) if f.startswith("State_")]) == 6
+    # killed after Part_0004: the newest Part and its State are gone
+    cut = str(tmp_path / "cut")
+    shutil.copytree(ref, cut)
+    os.remove(os.path.join(cut, "data", "Part_0005.bi4"))
+    os.remove(os.path.join(cut, "data", "State_0005.npz"))
+    assert Simulation.last_state(cut).endswith("State_0004.npz")
+    parts, run, params, dom = dambreak_2d(0.1)
+    s_res = simulate(parts, run, params, cut, domain=dom, resume=True, **kw)
+    assert (s_res.nsteps, s_res.nparts) == (s_ref.nsteps, s_ref.nparts)
+    a, b = _state(ref), _state(cut)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+    assert sorted(f for f in os.listdir(os.path.join(cut, "data")) if f.startswith("State_")) == states
