@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import functools
 import logging
 import sys
@@ -30,7 +31,8 @@ def setup_logging(verbose: bool = False, quiet: bool = False) -> None:
 
 
 def handle_errors(func):
-    """Turn :class:`PysphysError` (and file errors) into one line on stderr and exit status 2."""
+    """Turn :class:`PysphysError` and operating-system errors (missing files, disk full, ...) into one line on
+    stderr and exit status 2."""
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
@@ -42,6 +44,15 @@ def handle_errors(func):
         except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
             name = getattr(exc, "filename", None) or ""
             click.echo(f"pysphys: error: {name}: {exc.strerror or exc}", err=True)
+            sys.exit(2)
+        except OSError as exc:          # disk full, read-only file system, ...: one line, never a traceback
+            name = getattr(exc, "filename", None)
+            what = exc.strerror or str(exc)
+            hint = ""
+            if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+                hint = ("; free disk space, then run the same command again (a solver run continues with "
+                        "--resume from its last complete Part: Parts and States are written atomically)")
+            click.echo(f"pysphys: error: {name + ': ' if name else ''}{what}{hint}", err=True)
             sys.exit(2)
         except KeyboardInterrupt:
             click.echo("pysphys: interrupted", err=True)
