@@ -95,7 +95,8 @@
                         <zsurf0 value="#Depth" units_comment="m" />
                         <!-- the measured level sits about dp/2 above the water (the 2-D kernel-sum limit 0.4 lies above
                              the top particles' surface: buffer 0.281 m deep for d = 0.27 m at DP 0.02); subtract it, as
-                             DualSPHysics' legacy gauge did (v5.4's default is 0) -->
+                             DualSPHysics' legacy gauge did (v5.4's default is 0). At DP 0.01 the offset is 0.33 dp and
+                             this fit leaves the buffer short (README, "What is still open") -->
                         <zsurffit valuedp="0.5" />
                     </imposezsurf>
                 </inoutzone>
