@@ -851,11 +851,15 @@ class Simulation:
     def save_state(self) -> str:
         path = os.path.join(self.dirdata, f"State_{self.ipart:04d}.npz")
         tmp = path + ".tmp"
-        with open(tmp, "wb") as f:
-            np.savez(f, **self.state_dict())
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        try:
+            with open(tmp, "wb") as f:
+                np.savez(f, **self.state_dict())
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):     # a failed write (disk full) leaves no half State behind
+                os.remove(tmp)
         self._prune_states()
         return path
 
@@ -1120,7 +1124,7 @@ def run_case(casebase: str, out_dir: str, **options) -> RunSummary:
     """Run what gencase wrote: ``casebase.xml`` (processed Case.xml) + ``casebase.bi4`` → ``out_dir``.
 
     options : the fields of :class:`RunOptions` (tmax, tout, cfl, dtfixed, visco, kernel, step, ddt, shifting,
-    rhopout, threads, nsteps, no_parts, vtk, resume, progress, command_line).
+    rhopout, threads, nsteps, no_parts, vtk, resume, keep_states, progress, command_line, csvsep).
     """
     from .case import load_case
     from .io.bi4 import read_case_bi4

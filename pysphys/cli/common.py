@@ -46,6 +46,8 @@ def handle_errors(func):
             click.echo(f"pysphys: error: {name}: {exc.strerror or exc}", err=True)
             sys.exit(2)
         except OSError as exc:          # disk full, read-only file system, ...: one line, never a traceback
+            if isinstance(exc, BrokenPipeError):
+                raise                   # output piped to `head`: click ends quietly, as before
             name = getattr(exc, "filename", None)
             what = exc.strerror or str(exc)
             hint = ""

@@ -28,3 +28,8 @@ def test_other_os_errors_name_the_file():
     r = CliRunner().invoke(_command(OSError(errno.EROFS, "Read-only file system", "/out/data/Part_0001.bi4")), [])
     assert r.exit_code == 2
     assert r.output.strip() == "pysphys: error: /out/data/Part_0001.bi4: Read-only file system"
+
+
+def test_broken_pipe_is_left_to_click():
+    r = CliRunner().invoke(_command(BrokenPipeError(errno.EPIPE, "Broken pipe")), [])
+    assert "pysphys: error" not in r.output and isinstance(r.exception, (BrokenPipeError, SystemExit))

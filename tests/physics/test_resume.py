@@ -180,3 +180,28 @@ def test_states_pruned_to_the_newest_two_and_a_killed_run_still_resumes(tmp_path
     for k in a:
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)
     assert sorted(f for f in os.listdir(os.path.join(cut, "data")) if f.startswith("State_")) == states
+
+
+def test_a_state_write_that_fails_leaves_no_half_file(tmp_path, monkeypatch):
+    """Disk full while a State is written: the error reaches the caller, no State_XXXX.npz.tmp stays behind and
+    the earlier State and Parts are intact (the run can be resumed once there is room)."""
+    import errno
+    import pysphys.simulation as simmod
+    real = simmod.np.savez
+    calls = {"n": 0}
+
+    def savez(f, **kw):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            f.write(b"PK\x03\x04 half")
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(f, **kw)
+
+    monkeypatch.setattr(simmod.np, "savez", savez)
+    parts, run, params, dom = dambreak_2d(0.1)
+    with pytest.raises(OSError):
+        simulate(parts, run, params, str(tmp_path), domain=dom, tmax=0.02, tout=0.01, threads=1)
+    names = sorted(os.listdir(tmp_path / "data"))
+    assert not [n for n in names if n.endswith(".tmp")]
+    assert "State_0000.npz" in names and "Part_0001.bi4" in names
+    assert Simulation.last_state(str(tmp_path)).endswith("State_0000.npz")
