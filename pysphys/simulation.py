@@ -817,7 +817,8 @@ class Simulation:
                    "nfluid_initial": self.nfluid_initial, "part_steps0": self.part_steps0,
                    "timings": self.timings, "fields": {k: [str(v[0]), list(v[1])] for k, v in p.fields.items()},
                    "version": __version__}
-        d["scalars_json"] = np.array(json.dumps(scalars, default=float))
+        # UTF-8 bytes: a NumPy string array stores 4 bytes per character, and part_rows grows with every Part
+        d["scalars_json"] = np.frombuffer(json.dumps(scalars, default=float).encode("utf-8"), dtype=np.uint8)
         if self.inout is not None:
             for k, v in self.inout.to_dict().items():
                 d[f"inout_{k}"] = np.asarray(v)
@@ -886,7 +887,7 @@ class Simulation:
                         pass
 
     def _restore(self, d: dict) -> None:
-        sc = json.loads(str(d["scalars_json"]))
+        sc = state_scalars(d)
         p = self.parts
         for name, (dt_, shape) in sc["fields"].items():
             p.add_field(name, np.dtype(dt_), tuple(shape))
@@ -1098,6 +1099,14 @@ class Simulation:
 
 def _particle_bytes(p: Particles) -> int:
     return int(sum(getattr(p, k).nbytes for k in p.fields))
+
+
+def state_scalars(d: dict) -> dict:
+    """The scalars of a loaded State (``load_state``): UTF-8 bytes; the NumPy string array of States written
+    before 2026-12-14 is read too."""
+    a = np.asarray(d["scalars_json"])
+    text = a.tobytes().decode("utf-8") if a.dtype == np.uint8 else str(a)
+    return json.loads(text)
 
 
 def load_state(path: str) -> dict:

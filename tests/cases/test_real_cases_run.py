@@ -126,7 +126,8 @@ def _states(out: Path) -> list[dict]:
 
 
 def _scalars(st: dict) -> dict:
-    return json.loads(str(st["scalars_json"]))
+    from pysphys.simulation import state_scalars
+    return state_scalars(st)
 
 
 def _inout(st: dict):

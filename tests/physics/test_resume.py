@@ -58,7 +58,10 @@ def test_resume_gives_the_same_final_state(tmp_path, step):
     spath = os.path.join(cut, "data", "State_0001.npz")
     with np.load(spath) as z:
         st = {k: z[k] for k in z.files}
-    scal = json.loads(str(st["scalars_json"]))
+    from pysphys.simulation import state_scalars
+    scal = state_scalars(st)
+    assert st["scalars_json"].dtype == np.uint8          # UTF-8 bytes
+    # the older string form is still read (and is what this test writes back)
     for k, r in enumerate(scal["part_rows"]):
         r["PartRuntime [s]"] += 500.0
         r["SimRuntime [s]"] += 500.0 * (k + 1)
