@@ -23,8 +23,8 @@ t += dt → re-sort → open boundaries (``inout_zsurf_update`` → ``inout_comp
 Outputs (DualSPHysics layout): ``OUT/data/Part_XXXX.bi4`` at every TimeOut (Part_0000 = initial state),
 ``OUT/data/PartOut_000.obi4``, ``OUT/Run.out``, ``OUT/RunPARTs.csv``, ``OUT/Run.csv``, ``OUT/RunConfig.json``;
 ``OUT/vtk/PartAll_XXXX.vtk`` with ``vtk=True``. Next to every Part, ``OUT/data/State_XXXX.npz`` (atomic;
-the newest two are kept, ``RunOptions.keep_states``) holds the whole state (all particle arrays including the Verlet n−1 arrays and τ, dt, counters, the
-open-boundary state), so :meth:`Simulation.resume` continues a killed run and ends with the same state.
+the newest two are kept, ``RunOptions.keep_states``) holds the whole state (all particle arrays including the
+Verlet n−1 arrays and τ, dt, counters, the open-boundary state), so :meth:`Simulation.resume` continues a killed run and ends with the same state.
 """
 
 from __future__ import annotations
@@ -873,18 +873,12 @@ class Simulation:
         keep = int(self.opt.keep_states)
         if keep <= 0:
             return
-        last_old = self.ipart - keep
-        for name in os.listdir(self.dirdata):
-            if name.startswith("State_") and name.endswith(".npz"):
+        for k, name in _state_files(self.dirdata):
+            if k <= self.ipart - keep:
                 try:
-                    k = int(name[6:-4])
-                except ValueError:
-                    continue
-                if k <= last_old:
-                    try:
-                        os.remove(os.path.join(self.dirdata, name))
-                    except FileNotFoundError:
-                        pass
+                    os.remove(os.path.join(self.dirdata, name))
+                except FileNotFoundError:
+                    pass
 
     def _restore(self, d: dict) -> None:
         sc = state_scalars(d)
@@ -1086,15 +1080,22 @@ class Simulation:
         if not os.path.isdir(dirdata):
             return None
         best = None
-        for name in os.listdir(dirdata):
-            if name.startswith("State_") and name.endswith(".npz"):
-                try:
-                    k = int(name[6:-4])
-                except ValueError:
-                    continue
-                if os.path.exists(os.path.join(dirdata, f"Part_{k:04d}.bi4")) and (best is None or k > best):
-                    best = k
+        for k, _ in _state_files(dirdata):
+            if os.path.exists(os.path.join(dirdata, f"Part_{k:04d}.bi4")) and (best is None or k > best):
+                best = k
         return None if best is None else os.path.join(dirdata, f"State_{best:04d}.npz")
+
+
+def _state_files(dirdata: str) -> list[tuple[int, str]]:
+    """(Part number, file name) of every ``State_XXXX.npz`` in ``dirdata`` (``.tmp`` leftovers excluded)."""
+    out = []
+    for name in os.listdir(dirdata):
+        if name.startswith("State_") and name.endswith(".npz"):
+            try:
+                out.append((int(name[6:-4]), name))
+            except ValueError:
+                continue
+    return out
 
 
 def _particle_bytes(p: Particles) -> int:
