@@ -41,11 +41,7 @@ def handle_errors(func):
         except PysphysError as exc:
             click.echo(f"pysphys: error: {exc}", err=True)
             sys.exit(2)
-        except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-            name = getattr(exc, "filename", None) or ""
-            click.echo(f"pysphys: error: {name}: {exc.strerror or exc}", err=True)
-            sys.exit(2)
-        except OSError as exc:          # disk full, read-only file system, ...: one line, never a traceback
+        except OSError as exc:          # missing file, disk full, read-only file system: one line, no traceback
             if isinstance(exc, BrokenPipeError):
                 raise                   # output piped to `head`: click ends quietly, as before
             name = getattr(exc, "filename", None)

@@ -19,7 +19,6 @@ waves.csv: make_waves.py
 
 .PHONY: waves
 waves:
-	$(PY) make_waves.py --grid waves_grid.csv
-	$(PY) make_waves.py --out waves.csv
+	$(MAKE) -B $(INPUTS)
 
 include ../example.mk

@@ -37,7 +37,7 @@ current with its square).
 Usage: python make_waves.py [--height 0.06] [--period 1.2] [--depth 0.27] [--tmax 12] [--dt 0.005]
        [--ramp 2] [--out waves.csv] [--grid waves_grid.csv]
 Also importable: ``wavenumber(T, d)``, ``piston_transfer(kd)``, ``inlet_speed(t, H, T, d, ramp)``,
-``stokes2_u(x, z, t, H, T, d)``, ``return_current(H, T, d)``, ``write_grid(...)``, ``eta_stokes2(x, t, H, T, d)``.
+``stokes2_u(x, z, t, H, T, d)``, ``stokes2_a2(H, T, d)``, ``return_current(H, T, d)``, ``write_grid(...)``, ``eta_stokes2(x, t, H, T, d)``.
 """
 
 from __future__ import annotations
@@ -94,15 +94,20 @@ def inlet_speed(t, height: float, period: float, depth: float, ramp: float = 2.0
     return r * u1 + r * r * (q2 * np.cos(2 * th) - excess) / depth
 
 
+def stokes2_a2(height: float, period: float, depth: float, g: float = G) -> float:
+    """Amplitude [m] of the bound second harmonic of the Stokes wave's elevation,
+    (pi H^2 / 8 L) cosh(kd) (2 + cosh 2kd) / sinh^3(kd)."""
+    k = wavenumber(period, depth, g)
+    kd = k * depth
+    return height ** 2 * k / 16.0 * math.cosh(kd) * (2 + math.cosh(2 * kd)) / math.sinh(kd) ** 3
+
+
 def eta_stokes2(x, t, height: float, period: float, depth: float, g: float = G):
     """Free-surface elevation [m] of the second-order Stokes wave, theta = k x - w t."""
     k = wavenumber(period, depth, g)
     w = 2.0 * math.pi / period
-    L = 2 * math.pi / k
     th = k * np.asarray(x) - w * np.asarray(t)
-    kd = k * depth
-    a2 = math.pi * height ** 2 / (8 * L) * math.cosh(kd) * (2 + math.cosh(2 * kd)) / math.sinh(kd) ** 3
-    return 0.5 * height * np.cos(th) + a2 * np.cos(2 * th)
+    return 0.5 * height * np.cos(th) + stokes2_a2(height, period, depth, g) * np.cos(2 * th)
 
 
 def stokes2_u(x, z, t, height: float, period: float, depth: float, g: float = G):

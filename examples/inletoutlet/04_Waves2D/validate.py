@@ -44,7 +44,7 @@ def _each_height(s: np.ndarray) -> list[float]:
 
 def harmonics(t: np.ndarray, s: np.ndarray, period: float) -> tuple[float, float]:
     """Amplitudes [m] of the first and second harmonics of s(t) (least squares at 1/period and 2/period with a
-    mean). A Stokes wave has a1 = H/2 and the bound a2 of eta_stokes2; a free second harmonic shed by the
+    mean). A Stokes wave has a1 = H/2 and the bound a2 of stokes2_a2; a free second harmonic shed by the
     wavemaker travels slower than the bound one, so a2 then beats along the flume (and so does the
     crest-to-trough height, by up to +-2 a2_free, while a1 does not)."""
     w = 2.0 * np.pi / period
@@ -82,7 +82,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     from pysphys.post.probes import measuretool
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from make_waves import eta_stokes2, wavenumber
+    from make_waves import eta_stokes2, stokes2_a2, wavenumber
     run = open_run(a.out)
     xs = [float(v) for v in a.gauges.split(",")]
     zl = np.arange(0.0, 0.45, 0.5 * run.dp)
@@ -97,8 +97,7 @@ def main(argv=None) -> int:
     heights = []
     each = []                           # the crest-to-trough height of each wave in the window [m]
     harm = []                           # (a1, a2) per gauge [m]
-    th = np.linspace(0.0, T, 2001)
-    a2_bound = harmonics(th, eta_stokes2(0.0, th, H, T, DEPTH), T)[1]
+    a2_bound = stokes2_a2(H, T, DEPTH)
     for j, x in enumerate(xs):
         t0 = a.tstart if a.tstart is not None else 2 * T + x / cg + T
         t1 = min(float(t[-1]), (2 * XSHORE - x) / cg)
