@@ -540,7 +540,8 @@ class Simulation:
                               self.sc)
         run_interaction(p.pos, p.vel, p.rhop, p.kind, p.tau, n, self.grid, self.sc, self.work,
                         tvisco=self.tvisco, tdensity=self.tdensity, tboundary=self.tboundary,
-                        tshifting=self.tshifting, mk=p.mk)
+                        tshifting=self.tshifting, mk=p.mk,
+                        noslip=self.tboundary == 2 and self.params.SlipMode == 2)
         # the floating bodies' force with the τ this pass used (the exact reaction), before τ is updated
         self.ftacc = self._ft_forces()
         if self.tvisco == 2:

@@ -36,6 +36,15 @@ so the boundary velocities come out too negative and the no-slip plane moves int
 the centre velocity ends 2.6 % (h/dp = √2) and 4.3 % (h/dp = 2.12) lower than with the first-order value, which
 puts the plane on the wall (``tests/physics/test_poiseuille.py``). Pressure cloning and the penetration control of DualSPHysics v5.4's mDBC2 are not included, and moving
 walls keep their motion velocity (DualSPHysics: 2 v_motion − v_g): these are pysphys' deviations for SlipMode 2.
+
+The ghost velocities act in the viscous terms only (laminar, SPS, artificial, and the time-step bound); the
+fluid's continuity term sees these walls at rest (``noslip`` of :func:`pysphys.physics.interaction.run_interaction`),
+as Adami, Hu & Adams (2012) use their extrapolated wall velocity. Along a curved wall the mirrored tangential
+velocity varies as the flow speeds up and slows down, and in the continuity it reads as a divergence of about
+−2 ∂u_t/∂s: a convergence ahead of a cylinder, a divergence behind it, so a spurious pressure drag
+(``tests/physics/test_mdbc_noslip_curved.py``). Measured on examples/01 (Re 100, D/10, cylinder particles within
+D/2 − dp/2, normals to D/2): with the ghost velocities in the continuity the drag was 1.93 (pressure 1.78, friction
+0.15) and the lift 4× too large; with the walls at rest in it, see the example's README.
 """
 
 from __future__ import annotations
@@ -60,7 +69,8 @@ def check_slipmode(slipmode: int, file: str | None = None, line: int | None = No
         return
     if slipmode == SLIP_NOSLIP:
         from ..errors import notice
-        notice("mDBC SlipMode=2 (no-slip): fixed walls get v_b = -v_ghost (first-order ghost velocity); moving "
+        notice("mDBC SlipMode=2 (no-slip): fixed walls get v_b = -v_ghost (first-order ghost velocity, in the viscous "
+               "terms; the continuity sees them at rest); moving "
                "walls keep their motion velocity; DualSPHysics' pressure cloning and NoPenetration are not "
                "implemented (the density is extrapolated as with SlipMode 1)")
         return

@@ -23,7 +23,9 @@ wrap is at x_b + period[k]. Pairs with r² < 1e-18 are skipped (a particle and i
 Modes: ``tkernel`` 1 cubic / 2 Wendland; ``tvisco`` 1 artificial / 2 laminar+SPS / 3 laminar; ``tdensity``
 0 none / 1 Molteni / 2 Fourtakas / 3 Fourtakas full; ``tboundary`` 1 DBC / 2 mDBC (with DBC a boundary
 neighbour switches Molteni off, with mDBC boundary pairs contribute; a floating neighbour never contributes nor
-switches the term off, spec §3.6); ``tshifting`` 0–3.
+switches the term off, spec §3.6); ``tshifting`` 0–3; ``noslip`` (mDBC SlipMode 2): the fixed boundary
+particles carry the no-slip ghost velocity (:func:`pysphys.boundaries.mdbc.mdbc_noslip_velocity`), which acts in
+the viscous terms and the time-step bound, while the continuity term takes those walls at rest (velocity 0).
 
 :func:`interaction_forces_np` is the O(N²) numpy reference used by the equivalence tests.
 """
@@ -47,7 +49,7 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                        cellbegin, gposmin, gcellsize, gncells, periodic, period,
                        h, kernelsize2, eta2, tkernel, awen, bwen, cubic_a, cubic_odwdp, cs0,
                        massbound, massfluid, visco, viscoboundfactor, tvisco, tdensity, ddt_h, ddt_g, rhop0,
-                       invgamma, tboundary, tshifting, is2d,
+                       invgamma, tboundary, noslip, tshifting, is2d,
                        ace, arhop, viscdt, shiftg, shiftc, gradvel):
     """The fused interaction over the first n (cell-sorted) particles. See the module docstring.
 
@@ -69,6 +71,12 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
         rho1 = rhop[i]
         prs1 = press[i]
         fluid1 = kind[i] == 3
+        # no-slip mDBC: a fixed wall particle's velocity (the ghost rule's) acts in the viscous terms only;
+        # its continuity sees the wall at rest
+        wall1 = noslip and kind[i] == 0
+        v1cx = 0.0 if wall1 else v1x
+        v1cy = 0.0 if wall1 else v1y
+        v1cz = 0.0 if wall1 else v1z
         acex = 0.0
         acey = 0.0
         acez = 0.0
@@ -182,8 +190,17 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                         dot_rr2 = dot / (rr2 + eta2)
                         if dot_rr2 > visc:
                             visc = dot_rr2
+                        # velocity difference of the continuity term (differs from dv only with no-slip mDBC)
+                        if noslip and kb == 0:
+                            dcx = v1cx
+                            dcy = v1cy
+                            dcz = v1cz
+                        else:
+                            dcx = v1cx - vel[b, 0]
+                            dcy = v1cy - vel[b, 1]
+                            dcz = v1cz - vel[b, 2]
                         if not fluid1:
-                            arp += (massbound if boundp2 else massfluid) * (dvx * frx + dvy * fry + dvz * frz) * (
+                            arp += (massbound if boundp2 else massfluid) * (dcx * frx + dcy * fry + dcz * frz) * (
                                 rho1 / rho2)
                             continue
                         massp2 = massbound if boundp2 else massfluid
@@ -197,7 +214,7 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                         acey += p_vpm * fry
                         acez += p_vpm * frz
                         # -- continuity
-                        arp += massp2 * (dvx * frx + dvy * fry + dvz * frz) * (rho1 / rho2)
+                        arp += massp2 * (dcx * frx + dcy * fry + dcz * frz) * (rho1 / rho2)
                         rdotfr = rx * frx + ry * fry + rz * frz
                         # -- density diffusion (floating neighbours neither contribute nor switch it off)
                         if kb == 2:
@@ -338,7 +355,8 @@ class InteractionOutputs:
 # ---------------------------------------------------------------------------------------------------------
 def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkernel, awen, bwen, cubic_a, cubic_odwdp, cs0,
                           massbound, massfluid, visco, viscoboundfactor, tvisco, tdensity, ddt_h, ddt_g, rhop0,
-                          gamma, tboundary, tshifting, is2d, periodic=(False, False, False), period=None):
+                          gamma, tboundary, tshifting, is2d, periodic=(False, False, False), period=None,
+                          noslip=False):
     """Brute-force reference of :func:`interaction_forces` over all pairs and periodic images.
 
     Returns a dict with ace (n,3), arhop (n,), viscdt (n,), shiftg (n,3), shiftc (n,), gradvel (n,6).
@@ -374,6 +392,10 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
     bound2 = np.broadcast_to(bnd[None, :], (n, n))
     vis = np.where(bound2, visco * viscoboundfactor, visco)
     dv = vel[:, None, :] - vel[None, :, :]
+    velc = vel.copy()
+    if noslip:      # no-slip mDBC: the fixed walls' (ghost-rule) velocity acts in the viscous terms only
+        velc[kind == 0] = 0.0
+    dvc = velc[:, None, :] - velc[None, :, :]
     for s in shifts:
         dr = pos[:, None, :] - (pos[None, :, :] + s)
         rr2 = np.sum(dr * dr, axis=2)
@@ -396,7 +418,7 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
         dot = np.sum(dv * dr, axis=2)
         dot_rr2 = np.where(m, dot / (rr2 + eta2), 0.0)
         visc = np.maximum(visc, dot_rr2.max(axis=1))
-        dvfr = np.sum(dv * fr, axis=2)
+        dvfr = np.sum(dvc * fr, axis=2)
         rdotfr = np.sum(dr * fr, axis=2)
         # continuity (boundary rows: fluid neighbours with massfluid, floating-wall pairs with massbound)
         arhop += np.sum(mass2 * dvfr * (rho1 / rho2), axis=1)
@@ -456,11 +478,14 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
 
 
 def run_interaction(pos, vel, rhop, kind, tau, n, grid, sc, out: InteractionOutputs, *, tvisco: int, tdensity: int,
-                    tboundary: int = 1, tshifting: int = 0, mk=None) -> None:
+                    tboundary: int = 1, tshifting: int = 0, mk=None, noslip: bool = False) -> None:
     """Pressure (EOS) for ``[:n]`` then the fused pass, results in ``out`` (``JSphCpu::Interaction_Forces``).
 
     pos, vel, rhop, kind, tau: particle arrays (cell-sorted, valid for ``grid``); sc: :class:`SimConstants`;
     mk: the particles' mk (needed only to tell two floating bodies apart; None = zeros).
+    noslip: mDBC SlipMode 2 — the fixed boundary particles carry the no-slip ghost velocity
+    (:func:`pysphys.boundaries.mdbc.mdbc_noslip_velocity`); it enters the viscous terms (laminar, SPS, artificial,
+    the time-step bound) and the continuity term sees those walls at rest (velocity 0).
     """
     import numba
 
@@ -478,6 +503,6 @@ def run_interaction(pos, vel, rhop, kind, tau, n, grid, sc, out: InteractionOutp
                        grid.cellbegin, grid.posmin, grid.cellsize, grid.ncells, grid.periodic, grid.period,
                        sc.h, sc.kernelsize2, sc.eta2, sc.kernel, sc.awen, sc.bwen, sc.cubic_a1, sc.cubic_d1,
                        sc.cs0, sc.massbound, sc.massfluid, sc.visco, sc.viscoboundfactor, tvisco, tdensity,
-                       sc.ddt_h, sc.ddt_g, sc.rhop0, 1.0 / sc.gamma, tboundary, tshifting, sc.dim == 2,
+                       sc.ddt_h, sc.ddt_g, sc.rhop0, 1.0 / sc.gamma, tboundary, bool(noslip), tshifting, sc.dim == 2,
                        out.ace, out.arhop, out.viscdt, out.shiftg, out.shiftc, out.gradvel)
     numba.set_parallel_chunksize(old_chunk)

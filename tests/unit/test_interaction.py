@@ -12,7 +12,7 @@ from pysphys.physics.viscosity import sps_constants, sps_tau, sps_tau_np
 from pysphys.testing import run_constants
 
 
-def _cloud(dim, periodic, seed=3):
+def _cloud(dim, periodic, seed=3, noslip=False):
     rng = np.random.default_rng(seed)
     dp = 0.02
     run = run_constants(dp, is2d=(dim == 2), hswl=0.3)
@@ -28,7 +28,8 @@ def _cloud(dim, periodic, seed=3):
     vel = rng.normal(0, 0.3, (n, 3))
     if dim == 2:
         vel[:, 1] = 0
-    vel[kind == 0] = 0
+    if not noslip:      # no-slip mDBC gives the fixed particles their ghost velocity; otherwise they rest
+        vel[kind == 0] = 0
     rhop = 1000.0 + rng.normal(0, 4.0, n)
     tau = rng.normal(0, 1e-3, (n, 6))
     tau[kind != 3] = 0
@@ -56,8 +57,8 @@ def test_interaction_matches_reference(dim, tkernel, tvisco, tdensity, tshifting
         numba.set_num_threads(old)
 
 
-def _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, tboundary, periodic):
-    run, pos, vel, rhop, kind, tau, lo, hi, per, period = _cloud(dim, periodic)
+def _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, tboundary, periodic, noslip=False):
+    run, pos, vel, rhop, kind, tau, lo, hi, per, period = _cloud(dim, periodic, noslip=noslip)
     params = Parameters(Kernel=tkernel, ViscoTreatment=tvisco, Visco=0.05 if tvisco == 1 else 1e-3,
                         ViscoBoundFactor=0.7, DensityDT=tdensity, DensityDTvalue=0.1)
     sc = derive_constants(run, params)
@@ -67,7 +68,7 @@ def _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, tboundar
     mk = np.where(kind == 2, np.where(pos[:, 0] < 0.16, 11, 12), 10).astype(np.int32)   # two bodies side by side
     out = InteractionOutputs(n)
     run_interaction(pos, vel, rhop, kind, tau, n, grid, sc, out, tvisco=tvisco, tdensity=tdensity,
-                    tboundary=tboundary, tshifting=tshifting, mk=mk)
+                    tboundary=tboundary, tshifting=tshifting, mk=mk, noslip=noslip)
     press = pressure_tait_np(rhop, sc.rhop0, sc.b, sc.gamma)
     np.testing.assert_allclose(out.press[:n], press, rtol=1e-12, atol=1e-9)
     ref = interaction_forces_np(pos, vel, rhop, press, kind, tau, mk=mk, h=sc.h, tkernel=tkernel, awen=sc.awen,
@@ -76,7 +77,7 @@ def _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, tboundar
                                 viscoboundfactor=sc.viscoboundfactor, tvisco=tvisco, tdensity=tdensity,
                                 ddt_h=sc.ddt_h, ddt_g=sc.ddt_g, rhop0=sc.rhop0, gamma=sc.gamma,
                                 tboundary=tboundary, tshifting=tshifting, is2d=(dim == 2), periodic=per,
-                                period=period)
+                                period=period, noslip=noslip)
     for name in ("ace", "arhop", "viscdt", "shiftg", "shiftc", "gradvel"):
         got = getattr(out, name)[:n]
         exp = ref[name]
@@ -89,6 +90,51 @@ def _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, tboundar
         assert np.all(out.ace[:n, 1] == 0)
     if tshifting:
         assert np.abs(ref["shiftg"]).max() > 0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("tkernel,tvisco,tdensity,tshifting", [(2, 3, 2, 0), (2, 2, 3, 1), (1, 1, 1, 0)])
+def test_interaction_noslip_matches_reference(dim, tkernel, tvisco, tdensity, tshifting):
+    """mDBC SlipMode 2: fixed particles with (ghost-rule) velocities, numba = numpy."""
+    _check_against_reference(dim, tkernel, tvisco, tdensity, tshifting, 2, False, noslip=True)
+
+
+@pytest.mark.parametrize("tvisco", [1, 2, 3])
+def test_noslip_velocity_enters_viscosity_only(tvisco):
+    """With no-slip mDBC the fixed walls' velocities act in the viscous terms and nowhere else: the continuity
+    (and so the density rates) and the pressure force are those of walls at rest, the viscous force differs.
+    (A tangential ghost velocity that varies along a curved wall would otherwise enter the fluid's continuity
+    as a spurious divergence: high pressure where the flow accelerates along the wall, low where it slows.)"""
+    dim = 2
+    run, pos, vel, rhop, kind, tau, lo, hi, per, period = _cloud(dim, False, noslip=True)
+    params = Parameters(Kernel=2, ViscoTreatment=tvisco, Visco=0.05 if tvisco == 1 else 1e-3,
+                        ViscoBoundFactor=1.0, DensityDT=0)
+    sc = derive_constants(run, params)
+    order, grid = build_grid(pos, sc.kernelsize, lo, hi, per, period, is2d=True)
+    pos, vel, rhop, kind, tau = pos[order], vel[order], rhop[order], kind[order], tau[order]
+    n = len(pos)
+    rest = vel.copy()
+    rest[kind == 0] = 0.0
+    res = {}
+    for name, v, ns in (("noslip", vel, True), ("rest", rest, False), ("ghostall", vel, False)):
+        out = InteractionOutputs(n)
+        run_interaction(pos, v, rhop, kind, tau, n, grid, sc, out, tvisco=tvisco, tdensity=0, tboundary=2,
+                        noslip=ns)
+        res[name] = (out.ace[:n].copy(), out.arhop[:n].copy())
+    fluid = kind == 3
+    near = fluid & (pos[:, 2] < 0.05 + 2 * sc.h)
+    assert near.sum() > 10
+    # continuity: as with the walls at rest, not as with their ghost velocities everywhere
+    np.testing.assert_allclose(res["noslip"][1], res["rest"][1], rtol=1e-12, atol=1e-9)
+    assert np.abs(res["ghostall"][1][near] - res["rest"][1][near]).max() > 1e-3 * np.abs(res["rest"][1]).max()
+    # momentum: as with the ghost velocities everywhere (viscous), which differs from walls at rest
+    np.testing.assert_allclose(res["noslip"][0], res["ghostall"][0], rtol=1e-12, atol=1e-12)
+    sc0 = derive_constants(run, Parameters(Kernel=2, ViscoTreatment=tvisco, Visco=0.0, DensityDT=0))
+    out = InteractionOutputs(n)
+    run_interaction(pos, rest, rhop, kind, tau, n, grid, sc0, out, tvisco=tvisco, tdensity=0, tboundary=2)
+    viscous_rest = np.abs(res["rest"][0][near] - out.ace[:n][near]).max()
+    dace = np.abs(res["noslip"][0][near] - res["rest"][0][near]).max()
+    assert viscous_rest > 0 and dace > 0.01 * viscous_rest     # (fluid-fluid pairs carry most of it)
 
 
 def test_sps_tau_matches_reference():
