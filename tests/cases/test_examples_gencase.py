@@ -123,6 +123,25 @@ def test_flowcylinder_counts(tmp_path_factory):
     assert np.allclose(n[inner], 0.02)
 
 
+def test_flowcylinder_noslip_variant_counts(tmp_path_factory):
+    """Case_Def_noslip.xml: the same case but the cylinder, whose particles fill radius D/2 - dp/2 = 2 dp (the 13
+    nodes of Gauss' circle problem) with normals reaching the surface r = D/2 radially; SlipMode 2."""
+    dbc, _ = _generated("01_FlowCylinder", "Case_Def.xml", tmp_path_factory)
+    res, _ = _generated("01_FlowCylinder", "Case_Def_noslip.xml", tmp_path_factory)
+    assert _count(res, "bound", 0) == 13
+    assert _count(res, "bound", 1) == _count(res, "bound", 2) == 115 * 4
+    assert _count(res, "fluid", 0) == 96 * 51 - 2 * 51 - 13 == _count(dbc, "fluid", 0) + 21 - 13
+    assert res.case.execution.parameters.SlipMode == 2 and dbc.case.execution.parameters.SlipMode == 1
+    nb = res.blocks.nb
+    cyl = np.flatnonzero(res.mk[:nb] == 10)
+    assert len(cyl) == 13
+    r = np.hypot(res.pos[cyl, 0], res.pos[cyl, 2])
+    off = r > 0
+    np.testing.assert_allclose(np.linalg.norm(res.boundnor[cyl][off], axis=1), 0.1 - r[off], atol=1e-6)
+    np.testing.assert_allclose(np.sum(res.boundnor[cyl][off] * res.pos[cyl][off], axis=1),
+                               (0.1 - r[off]) * r[off], atol=1e-6)
+
+
 def test_openchannel_counts(tmp_path_factory):
     """dp = 0.1: water 81 x 10 nodes (x in [0, 8], z = 0.05 ... 0.95: the film of Hw = 1 m over the mDBC wall
     plane z = 0) with one face column per zone; the outlet template rises to 1.5 Hw (15 nodes) so that the
@@ -342,7 +361,7 @@ def test_flowcylinder_validate_splits_the_drag(mdbc_cylinder, tmp_path):
     (the force recomputed with the viscosity set to 0) plus the viscous part, both pushing downstream; the
     viscous part is what the run's laminar viscosity adds (zero with --viscolam 0 by construction, so it is
     checked against a run of computeforces with the run's own viscosity). A cylinder with mDBC normals
-    (``<norcylinder>``, SlipMode 2) is detected and its forces use the re-extrapolated densities
+    (Case_Def_noslip.xml: ``<norcylinder>``, SlipMode 2) is detected and its forces use the re-extrapolated densities
     (``--mdbc-refresh``); a DBC cylinder is not."""
     solver, list_parts, read_part = _solver_or_skip()
     import json
@@ -351,14 +370,7 @@ def test_flowcylinder_validate_splits_the_drag(mdbc_cylinder, tmp_path):
     from pysphys.post.forces import compute_force_series
     run_gencase = _gencase_or_skip()
     src = _prepare("01_FlowCylinder", tmp_path)
-    xml = src / "Case_Def.xml"
-    if mdbc_cylinder:
-        text = xml.read_text()
-        nor = ('<norcylinder mkbound="0"><center1 x="0" y="-1" z="0" /><center2 x="0" y="1" z="0" />'
-               '<radius v="#D/2" /><inside v="false" /></norcylinder>\n        </normals>')
-        assert text.count("</normals>") == 1 and 'key="SlipMode" value="1"' in text
-        text = text.replace("</normals>", nor).replace('key="SlipMode" value="1"', 'key="SlipMode" value="2"')
-        xml.write_text(text)
+    xml = src / ("Case_Def_noslip.xml" if mdbc_cylinder else "Case_Def.xml")
     out = tmp_path / "out"
     run_gencase(str(xml), str(out / "Case"), dp=0.04)
     r = CliRunner().invoke(solver, [str(out / "Case"), str(out), "--tmax", "0.1", "--tout", "0.02",
