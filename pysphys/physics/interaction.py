@@ -191,14 +191,18 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                         if dot_rr2 > visc:
                             visc = dot_rr2
                         # velocity difference of the continuity term (differs from dv only with no-slip mDBC)
-                        if noslip and kb == 0:
-                            dcx = v1cx
-                            dcy = v1cy
-                            dcz = v1cz
-                        else:
-                            dcx = v1cx - vel[b, 0]
-                            dcy = v1cy - vel[b, 1]
-                            dcz = v1cz - vel[b, 2]
+                        dcx = dvx
+                        dcy = dvy
+                        dcz = dvz
+                        if noslip:
+                            if kb == 0:
+                                dcx = v1cx
+                                dcy = v1cy
+                                dcz = v1cz
+                            elif wall1:
+                                dcx = -vel[b, 0]
+                                dcy = -vel[b, 1]
+                                dcz = -vel[b, 2]
                         if not fluid1:
                             arp += (massbound if boundp2 else massfluid) * (dcx * frx + dcy * fry + dcz * frz) * (
                                 rho1 / rho2)
