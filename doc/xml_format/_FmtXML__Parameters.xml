@@ -68,7 +68,8 @@
             <!-- SlipMode [1|2]: mDBC velocity treatment; 1 = "DBC vel=0" (walls at rest in the viscous
                  terms: the no-slip plane is the first wall row, dp/2 behind the wall surface);
                  2 = no-slip (fixed walls take minus the fluid velocity at their ghost node, so the wall
-                 surface is a no-slip plane; use it for laminar flows along walls). pysphys refuses
+                 surface is a no-slip plane; use it for laminar flows along walls; that velocity acts in
+                 the viscous terms, the continuity sees the wall at rest). pysphys refuses
                  3 (free-slip); moving walls keep their motion velocity with 2 -->
             <parameter key="SlipMode" value="1" />
             <!-- NoPenetration [0|1]: only with SlipMode 2 or 3; pysphys refuses 1 -->
