@@ -396,10 +396,11 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
     bound2 = np.broadcast_to(bnd[None, :], (n, n))
     vis = np.where(bound2, visco * viscoboundfactor, visco)
     dv = vel[:, None, :] - vel[None, :, :]
-    velc = vel.copy()
+    dvc = dv
     if noslip:      # no-slip mDBC: the fixed walls' (ghost-rule) velocity acts in the viscous terms only
+        velc = vel.copy()
         velc[kind == 0] = 0.0
-    dvc = velc[:, None, :] - velc[None, :, :]
+        dvc = velc[:, None, :] - velc[None, :, :]
     for s in shifts:
         dr = pos[:, None, :] - (pos[None, :, :] + s)
         rr2 = np.sum(dr * dr, axis=2)
