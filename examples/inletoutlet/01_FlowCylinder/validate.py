@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Check, in_band, open_run, pyplot, sinusoid_fit, write_report, exit_status  # noqa: E402
 
 D, U, H = 0.2, 1.0, 2.0
@@ -98,6 +99,33 @@ def analyse(out: str, re: int, window):
     s["cd_viscous"] = s["cd_mean"] - s["cd_pressure"]
     s["mdbc_refresh"] = refresh
     return run, series, cd, cl, s
+
+
+def confined_checks(re: int, s: dict) -> list:
+    """Informative rows against pysphys' own lattice-Boltzmann solution of this very channel (10 % blockage,
+    lids moving at U, the same inlet and outlet planes; lbm_reference.py, collected in lbm_confined.json by
+    `make lbm`): not published data, so they decide nothing, but they tell the blockage's share of a
+    difference from the unconfined literature from the SPH's own."""
+    from lbm_reference import confined_reference
+    ref = confined_reference(str(Path(__file__).resolve().parent / "lbm_confined.json"), float(re))
+    if ref is None:
+        return []
+    tag = f"lattice Boltzmann, this channel, D = {ref['n']} nodes"
+
+    def row(label, value, key):
+        r = ref.get(key)
+        if value is None or r is None:
+            return None
+        return Check(f"{label} vs the confined reference ({tag})", value, f"{r:.4g}",
+                     f"informative (pysphys' own LBM, not published): {value / r - 1:+.1%}", None)
+
+    rows = [row("mean Cd (measured)", s["cd_mean"], "cd_mean"),
+            row("  pressure part", s["cd_pressure"], "cd_pressure"),
+            row("  viscous part", s["cd_viscous"], "cd_viscous")]
+    if re > 40:
+        rows += [row("Cl amplitude (fundamental)", s.get("cl_fundamental"), "cl_amplitude"),
+                 row("Strouhal number", s.get("strouhal"), "strouhal")]
+    return [r for r in rows if r is not None]
 
 
 def main(argv=None) -> int:
@@ -158,6 +186,7 @@ def main(argv=None) -> int:
                                 f"|mean| below 0.05; {why}", (abs(s["cl_mean"]) < 0.05) if reached else None))
             checks.append(Check("Cl (max - min)/2 over the window (SPH pressure noise)", s["cl_amplitude"], 0.0,
                                 "informative", None))
+        checks += confined_checks(a.re, s)
         # figure: Cd and Cl against time with the window
         fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
         ax[0].plot(t, cd, lw=1)
