@@ -463,13 +463,15 @@ def append_summary(path: str, res: dict) -> None:
     os.replace(tmp, path)
 
 
-def confined_reference(path: str, re: float) -> dict | None:
-    """The finest run of the example's channel at Reynolds number re in the collection, or None."""
+def confined_reference(path: str, re: float, key: str) -> dict | None:
+    """The finest run of the example's channel at Reynolds number re in the collection that has the summary
+    value ``key``, or None."""
     import os
     if not os.path.exists(path):
         return None
     with open(path) as fh:
-        runs = [r for r in json.load(fh)["runs"] if r.get("re") == re and r["case"].startswith("01_")]
+        runs = [r for r in json.load(fh)["runs"]
+                if r.get("re") == re and r["case"].startswith("01_") and r.get(key) is not None]
     return max(runs, key=lambda r: r["n"]) if runs else None
 
 

@@ -107,17 +107,16 @@ def confined_checks(re: int, s: dict) -> list:
     `make lbm`): not published data, so they decide nothing, but they tell the blockage's share of a
     difference from the unconfined literature from the SPH's own."""
     from lbm_reference import confined_reference
-    ref = confined_reference(str(Path(__file__).resolve().parent / "lbm_confined.json"), float(re))
-    if ref is None:
-        return []
-    tag = f"lattice Boltzmann, this channel, D = {ref['n']} nodes"
+    path = str(Path(__file__).resolve().parent / "lbm_confined.json")
 
     def row(label, value, key):
-        r = ref.get(key)
-        if value is None or r is None:
+        ref = confined_reference(path, float(re), key)
+        if value is None or ref is None:
             return None
-        return Check(f"{label} vs the confined reference ({tag})", value, f"{r:.4g}",
-                     f"informative (pysphys' own LBM, not published): {value / r - 1:+.1%}", None)
+        r = ref[key]
+        return Check(f"{label} vs the confined reference (lattice Boltzmann of this channel, D = {ref['n']} "
+                     "nodes)", value, f"{r:.4g}",
+                     f"informative (pysphys' own LBM, lbm_reference.py; not published): {value / r - 1:+.1%}", None)
 
     rows = [row("mean Cd (measured)", s["cd_mean"], "cd_mean"),
             row("  pressure part", s["cd_pressure"], "cd_pressure"),
@@ -192,6 +191,11 @@ def main(argv=None) -> int:
         ax[0].plot(t, cd, lw=1)
         ax[0].axhspan(co.confined_cd(ref["cd"][0], D, H), co.confined_cd(ref["cd"][1], D, H), color="g",
                       alpha=0.2, label="reference + 10 % blockage")
+        from lbm_reference import confined_reference
+        lbm = confined_reference(str(Path(__file__).resolve().parent / "lbm_confined.json"), float(a.re), "cd_mean")
+        if lbm is not None:
+            ax[0].axhline(lbm["cd_mean"], color="k", ls="--", lw=1,
+                          label=f"this channel by lattice Boltzmann (D = {lbm['n']} nodes)")
         ax[0].set_ylabel("Cd")
         ax[0].legend(loc="upper right")
         ax[1].plot(t, cl, lw=1, color="C1")
