@@ -213,6 +213,14 @@ def unconfined_cd(cd_measured: float, lref: float, height: float) -> float:
     return cu
 
 
+def unconfined_strouhal(st_measured: float, cd_unconfined: float, lref: float, height: float) -> float:
+    """Strouhal number corrected to an unbounded stream: the same blockage raises the velocity at the body
+    to U (1 + ε), so St_u = St_m / (1 + ε) (ε of :func:`blockage` at the unconfined C_D; Allen & Vincenti's
+    velocity correction, applied to the shedding frequency as to the dynamic pressure)."""
+    b = blockage(lref, height, cd_unconfined)
+    return st_measured / (1.0 + b.eps_solid + b.eps_wake)
+
+
 # ---------------------------------------------------------------------------------------------------------
 # probe files
 # ---------------------------------------------------------------------------------------------------------

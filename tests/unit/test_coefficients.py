@@ -140,3 +140,14 @@ def test_blockage_correction_cylinder_in_channel():
     assert s["blockage"] == pytest.approx(0.1)
     assert s["cd_mean_unconfined"] == pytest.approx(2.0, rel=0.005)
     assert "Blockage" in format_summary(s)
+
+
+def test_unconfined_strouhal_uses_the_drag_correction_velocity():
+    """St is corrected with the velocity factor 1 + ε whose square corrects the drag: at 10 % blockage and
+    C_D 1.35, ε = π²/3 · 0.05² + 0.025 · 1.35 = 0.0420."""
+    from pysphys.post.coefficients import blockage, unconfined_strouhal
+    b = blockage(0.2, 2.0, 1.35)
+    assert b.eps_solid + b.eps_wake == pytest.approx(math.pi ** 2 / 3 * 0.0025 + 0.025 * 1.35, rel=1e-12)
+    st = unconfined_strouhal(0.1776, 1.35, 0.2, 2.0)
+    assert st == pytest.approx(0.1776 / 1.0420, rel=1e-3)
+    assert (0.1776 / st) ** 2 == pytest.approx(b.factor, rel=1e-12)

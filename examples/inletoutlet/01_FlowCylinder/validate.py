@@ -26,9 +26,12 @@ lift); the raw (max - min)/2 of an SPH force signal is pressure noise and is rep
 200 shed vortices: they decide from t_end >= 6 s, with the FFT of Cl over the window.
 
 The channel walls are 10 D apart (blockage D/H = 10 %): the measured Cd is corrected to an unbounded
-stream with the solid + wake blockage of pysphys.post.coefficients (Maskell-type, (1 + eps)^2) before it is
-compared with the unconfined values of /work/shared/spec/validation.md (Dennis & Chang 1970, Fornberg 1980,
-Williamson 1996, Braza 1986 ...). Writes OUT/cd_cl.png, OUT/validation.json and, for several runs, the
+stream with the solid + wake blockage of pysphys.post.coefficients (Maskell-type, (1 + eps)^2), and St with
+the same velocity factor (St / (1 + eps)), before they are compared with the unconfined values of
+/work/shared/spec/validation.md (Dennis & Chang 1970, Fornberg 1980, Williamson 1996, Braza 1986 ...).
+Informative rows compare the measured values with pysphys' own lattice-Boltzmann solution of this very
+channel (lbm_reference.py, lbm_confined.json; README "A confined reference"), which shows what the blockage
+does; they decide nothing. Writes OUT/cd_cl.png, OUT/validation.json and, for several runs, the
 convergence table OUT_first/convergence.md and convergence.png.
 """
 
@@ -176,10 +179,15 @@ def main(argv=None) -> int:
             checks.append(Check("Cl (max - min)/2 over the window (fundamental + SPH pressure noise)",
                                 s["cl_amplitude"], f"{ref['cl'][0]}-{ref['cl'][1]}", "informative", None))
             st = s.get("strouhal")
-            checks.append(Check("Strouhal number (FFT of Cl)", st, f"{ref['st'][0]}-{ref['st'][1]}",
-                                f"within the band +-{MARGIN:.0%}; frequency resolution "
-                                f"{s.get('frequency_resolution') or float('nan'):.3g} Hz",
-                                in_band(st, *ref["st"], MARGIN) if (reached and st) else None))
+            st_u = co.unconfined_strouhal(st, cd_u, D, H) if st else None
+            s["strouhal_unconfined"] = st_u
+            checks.append(Check("Strouhal number (FFT of Cl, measured)", st, f"{ref['st'][0]}-{ref['st'][1]}",
+                                f"informative: the blockage raises it; frequency resolution "
+                                f"{s.get('frequency_resolution') or float('nan'):.3g} Hz", None))
+            checks.append(Check("Strouhal number corrected to an unbounded stream (St / (1 + eps), the "
+                                "velocity of the drag's blockage correction)", st_u, f"{ref['st'][0]}-{ref['st'][1]}",
+                                f"within the band +-{MARGIN:.0%}",
+                                in_band(st_u, *ref["st"], MARGIN) if (reached and st_u) else None))
         else:
             checks.append(Check("mean Cl (steady, symmetric wake)", s["cl_mean"], 0.0,
                                 f"|mean| below 0.05; {why}", (abs(s["cl_mean"]) < 0.05) if reached else None))
@@ -217,7 +225,7 @@ def main(argv=None) -> int:
                          "(computeforces --mdbc-refresh)"] if s["mdbc_refresh"] else []),
                      measured={k: s.get(k) for k in ("cd_mean", "cd_std", "cd_pressure", "cd_viscous",
                                                      "cl_amplitude", "cl_fundamental", "strouhal", "strouhal_fit",
-                                                     "frequency", "window", "mdbc_refresh")}
+                                                     "strouhal_unconfined", "frequency", "window", "mdbc_refresh")}
                      | {"cd_unconfined": cd_u})
         status = max(status, exit_status(checks, a.strict))
         rows.append((run.dp, s["cd_mean"], cd_u, s.get("cl_fundamental", s["cl_amplitude"]), s.get("strouhal"),
