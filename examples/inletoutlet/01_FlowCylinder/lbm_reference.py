@@ -67,6 +67,20 @@ def _feq(i, rho, ux, uz):
     return W[i] * (rho + 3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uz * uz))
 
 
+@njit
+def _moments(f, x, z):
+    """Density and velocity (momentum / ρ0, ρ0 = 1: the incompressible model) of node (x, z)."""
+    rho = 0.0
+    mx = 0.0
+    mz = 0.0
+    for i in range(9):
+        fi = f[i, x, z]
+        rho += fi
+        mx += CX[i] * fi
+        mz += CZ[i] * fi
+    return rho, mx, mz
+
+
 @njit(parallel=True)
 def collide_trt(f, solid, omp, omm, fpost):
     """Post-collision populations fpost (9, nx, nz) of f for every non-solid node (TRT)."""
@@ -76,16 +90,7 @@ def collide_trt(f, solid, omp, omm, fpost):
         for z in range(nz):
             if solid[x, z]:
                 continue
-            rho = 0.0
-            mx = 0.0
-            mz = 0.0
-            for i in range(9):
-                fi = f[i, x, z]
-                rho += fi
-                mx += CX[i] * fi
-                mz += CZ[i] * fi
-            ux = mx
-            uz = mz
+            rho, ux, uz = _moments(f, x, z)
             fpost[0, x, z] = f[0, x, z] - omp * (f[0, x, z] - _feq(0, rho, ux, uz))
             for i in (1, 2, 5, 6):
                 j = OPP[i]
@@ -161,16 +166,7 @@ def inlet_outlet(fnew, uin, rho_out):
         xb = 0 if side == 0 else nx - 1
         xn = 1 if side == 0 else nx - 2
         for z in range(nz):
-            rho = 0.0
-            mx = 0.0
-            mz = 0.0
-            for i in range(9):
-                fi = fnew[i, xn, z]
-                rho += fi
-                mx += CX[i] * fi
-                mz += CZ[i] * fi
-            ux = mx
-            uz = mz
+            rho, ux, uz = _moments(fnew, xn, z)
             if side == 0:
                 rb, uxb, uzb = rho, uin[z], 0.0
             else:
