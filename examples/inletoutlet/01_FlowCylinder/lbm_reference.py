@@ -251,28 +251,23 @@ def circle_links(solid_center, radius, nx, nz, xnode, znode):
 
 
 # ------------------------------------------------------------------------------------------------- driver
-def simulate(nx, nz, solid, links, uin, nu, uw_bot, uw_top, nsteps, uref, lref, every=10, u0=None,
-             perturb=0.0, steady_tol=0.0, progress=True, avg_from=None):
-    """Run nsteps; returns (t* (m,), Cd (m,), Cl (m,)) sampled every ``every`` steps, coefficients on
-    uref (lattice speed) and lref (lattice length), ρ0 = 1. With avg_from (a step), also the density field
-    averaged over the samples from that step on (nx, nz): (t*, Cd, Cl, rho_mean)."""
+def simulate(nx, nz, solid, links, uin, nu, uw_bot, uw_top, nsteps, uref, lref, avg_from, every=10,
+             perturb=0.0, progress=True):
+    """Run nsteps from the inflow profile everywhere; returns (t* (m,), Cd (m,), Cl (m,), rho_mean (nx, nz)):
+    the coefficients sampled every ``every`` steps on uref (lattice speed) and lref (lattice length), ρ0 = 1,
+    and the density field averaged over the samples from step avg_from on."""
     omp, omm = trt_omegas(nu)
     lx, lz, ld, lq, lback = links
-    if u0 is None:
-        u0 = np.broadcast_to(uin[None, :], (nx, nz)).copy()
-    uz0 = np.zeros((nx, nz))
-    if perturb:
-        # a small transverse kick behind the body, to start the shedding of a symmetric set-up sooner
-        uz0[:] = perturb * uref * np.sin(np.pi * np.arange(nx) / nx)[:, None]
-    u0 = np.where(solid, 0.0, u0)
-    uz0 = np.where(solid, 0.0, uz0)
+    u0 = np.where(solid, 0.0, np.broadcast_to(uin[None, :], (nx, nz)))
+    # a small transverse velocity (divergence-free: it varies along x only) starts the shedding of a symmetric
+    # set-up sooner
+    uz0 = np.where(solid, 0.0, perturb * uref * np.sin(np.pi * np.arange(nx) / nx)[:, None] * np.ones((1, nz)))
     f = feq_np(np.ones((nx, nz)), u0, uz0)
     fpost = np.zeros_like(f)
     fnew = np.zeros_like(f)
     q = 0.5 * uref * uref * lref
     ts, cds, cls = [], [], []
     t0 = time.perf_counter()
-    last = None
     rho_sum = np.zeros((nx, nz))
     nsum = 0
     for step in range(1, nsteps + 1):
@@ -287,20 +282,14 @@ def simulate(nx, nz, solid, links, uin, nu, uw_bot, uw_top, nsteps, uref, lref, 
             cls.append(fz / q)
             if not np.isfinite(fx):
                 raise FloatingPointError(f"diverged at step {step}")
-            if avg_from is not None and step >= avg_from:
+            if step >= avg_from:
                 rho_sum += f.sum(0)
                 nsum += 1
         if progress and step % 20000 == 0:
             el = time.perf_counter() - t0
             print(f"  step {step}/{nsteps}  t*={step * uref / lref:.1f}  Cd={fx / q:.4f}  Cl={fz / q:.4f}  "
                   f"{step * nx * nz / el / 1e6:.0f} Mnode/s", file=sys.stderr, flush=True)
-        if steady_tol and step % 2000 == 0:
-            if last is not None and abs(fx / q - last) < steady_tol * abs(last):
-                break
-            last = fx / q
-    if avg_from is not None:
-        return np.array(ts), np.array(cds), np.array(cls), rho_sum / max(nsum, 1)
-    return np.array(ts), np.array(cds), np.array(cls)
+    return np.array(ts), np.array(cds), np.array(cls), rho_sum / max(nsum, 1)
 
 
 def wall_pressure(rho, center, radius, theta):
@@ -364,7 +353,7 @@ def case_st(which: int, n: int, ulat: float, tstar: float | None):
         tstar = 60.0 if which == 1 else 150.0
     nsteps = int(tstar * n / ulat)
     ts, cd, cl, rho_mean = simulate(nx, nz, solid, links, uin, nu, 0.0, 0.0, nsteps, ulat, n,
-                                    avg_from=(nsteps - 2000) if which == 1 else int(0.6 * nsteps))
+                                    (nsteps - 2000) if which == 1 else int(0.6 * nsteps))
     res = {"case": f"Schäfer-Turek 2D-{which}", "n": n, "ulat": ulat, "nu_lat": nu, "nx": nx, "nz": nz,
            "steps": int(len(ts) * 10)}
     if which == 1:
@@ -397,8 +386,8 @@ def case_flowcyl(re: float, n: int, ulat: float, tstar: float):
     uin = np.full(nz, ulat)
     nu = ulat * n / re
     nsteps = int(tstar * n / ulat)
-    ts, cd, cl, rho_mean = simulate(nx, nz, solid, links, uin, nu, ulat, ulat, nsteps, ulat, n,
-                                    perturb=0.02 if re > 40 else 0.0, avg_from=nsteps // 2)
+    ts, cd, cl, rho_mean = simulate(nx, nz, solid, links, uin, nu, ulat, ulat, nsteps, ulat, n, nsteps // 2,
+                                    perturb=0.02 if re > 40 else 0.0)
     cdp, clp = pressure_coefficients(rho_mean, (xc, zc), 0.5 * n, ulat, n)
     res = {"case": f"01_FlowCylinder geometry, Re {re:g}", "re": re, "n": n, "ulat": ulat, "nu_lat": nu,
            "nx": nx, "nz": nz, "blockage": D_PHYS / (2 * HALF_H), "tstar": tstar,
