@@ -416,10 +416,17 @@ def main(argv=None) -> int:
                          "and n, replaced when run again), which validate.py reads")
     a = ap.parse_args(argv)
     t0 = time.perf_counter()
-    if a.case == "flowcyl":
-        res, series = case_flowcyl(a.re, a.n, a.ulat, a.tstar or (60.0 if a.re <= 40 else 120.0))
-    else:
-        res, series = case_st(1 if a.case == "st1" else 2, a.n, a.ulat, a.tstar)
+    try:
+        if a.case == "flowcyl":
+            res, series = case_flowcyl(a.re, a.n, a.ulat, a.tstar or (60.0 if a.re <= 40 else 120.0))
+        else:
+            res, series = case_st(1 if a.case == "st1" else 2, a.n, a.ulat, a.tstar)
+    except FloatingPointError as e:
+        re = a.re if a.case == "flowcyl" else (20.0 if a.case == "st1" else 100.0)
+        tau = 3.0 * a.ulat * a.n / re + 0.5
+        print(f"lbm_reference: {e}: tau = {tau:.3f} is too close to 1/2 for n = {a.n} at Re {re:g}; "
+              "use more nodes per diameter (--n 30 or more at Re 100-200)", file=sys.stderr)
+        return 1
     res["wall_s"] = round(time.perf_counter() - t0, 1)
     res["command"] = "python lbm_reference.py " + " ".join(argv if argv is not None else sys.argv[1:])
     print(json.dumps(res, indent=1))
