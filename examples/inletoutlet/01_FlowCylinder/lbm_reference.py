@@ -39,6 +39,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 
@@ -355,7 +356,7 @@ def case_st(which: int, n: int, ulat: float, tstar: float | None):
     ts, cd, cl, rho_mean = simulate(nx, nz, solid, links, uin, nu, 0.0, 0.0, nsteps, ulat, n,
                                     (nsteps - 2000) if which == 1 else int(0.6 * nsteps))
     res = {"case": f"Schäfer-Turek 2D-{which}", "n": n, "ulat": ulat, "nu_lat": nu, "nx": nx, "nz": nz,
-           "steps": int(len(ts) * 10)}
+           "steps": nsteps}
     if which == 1:
         # Δp = p(0.15, 0.2) − p(0.25, 0.2), the front and rear stagnation points
         pf, pb = wall_pressure(rho_mean, (0.2 / dx, zc), 0.5 * n, np.array([np.pi, 0.0]))
@@ -439,14 +440,17 @@ def main(argv=None) -> int:
     return 0
 
 
+def read_collection(path: str) -> list[dict]:
+    """The runs stored in a collection file ({"runs": [...]}; lbm_confined.json), [] when there is none."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as fh:
+        return json.load(fh)["runs"]
+
+
 def append_summary(path: str, res: dict) -> None:
-    """Store res in the collection at path ({"runs": [...]}), replacing a run of the same case and n."""
-    import os
-    runs = []
-    if os.path.exists(path):
-        with open(path) as fh:
-            runs = json.load(fh)["runs"]
-    runs = [r for r in runs if not (r["case"] == res["case"] and r["n"] == res["n"])] + [res]
+    """Store res in the collection at path, replacing a run of the same case and n."""
+    runs = [r for r in read_collection(path) if not (r["case"] == res["case"] and r["n"] == res["n"])] + [res]
     runs.sort(key=lambda r: (r["case"], r["n"]))
     tmp = path + ".tmp"
     with open(tmp, "w") as fh:
@@ -455,16 +459,11 @@ def append_summary(path: str, res: dict) -> None:
     os.replace(tmp, path)
 
 
-def confined_reference(path: str, re: float, key: str) -> dict | None:
-    """The finest run of the example's channel at Reynolds number re in the collection that has the summary
-    value ``key``, or None."""
-    import os
-    if not os.path.exists(path):
-        return None
-    with open(path) as fh:
-        runs = [r for r in json.load(fh)["runs"]
-                if r.get("re") == re and r["case"].startswith("01_") and r.get(key) is not None]
-    return max(runs, key=lambda r: r["n"]) if runs else None
+def confined_reference(runs: list[dict], re: float, key: str) -> dict | None:
+    """The finest run of the example's channel at Reynolds number re among runs (:func:`read_collection`)
+    that has the summary value ``key``, or None."""
+    sel = [r for r in runs if r.get("re") == re and r["case"].startswith("01_") and r.get(key) is not None]
+    return max(sel, key=lambda r: r["n"]) if sel else None
 
 
 if __name__ == "__main__":

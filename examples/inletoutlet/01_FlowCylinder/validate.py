@@ -49,6 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Check, in_band, open_run, pyplot, sinusoid_fit, write_report, exit_status  # noqa: E402
 
 D, U, H = 0.2, 1.0, 2.0
+LBM_COLLECTION = Path(__file__).resolve().parent / "lbm_confined.json"   # `make lbm`: the confined reference
 MK_CYLINDER = 10                      # mkbound 0 + mkboundfirst 10
 
 # unconfined references (validation.md): (Cd lo, Cd hi), (Cl amplitude lo, hi) or None, St or (lo, hi)
@@ -104,16 +105,15 @@ def analyse(out: str, re: int, window):
     return run, series, cd, cl, s
 
 
-def confined_checks(re: int, s: dict) -> list:
+def confined_checks(re: int, s: dict, lbm_runs: list) -> list:
     """Informative rows against pysphys' own lattice-Boltzmann solution of this very channel (10 % blockage,
     lids moving at U, the same inlet and outlet planes; lbm_reference.py, collected in lbm_confined.json by
     `make lbm`): not published data, so they decide nothing, but they tell the blockage's share of a
     difference from the unconfined literature from the SPH's own."""
     from lbm_reference import confined_reference
-    path = str(Path(__file__).resolve().parent / "lbm_confined.json")
 
     def row(label, value, key):
-        ref = confined_reference(path, float(re), key)
+        ref = confined_reference(lbm_runs, float(re), key)
         if value is None or ref is None:
             return None
         r = ref[key]
@@ -138,6 +138,8 @@ def main(argv=None) -> int:
     ap.add_argument("--strict", action="store_true", help="exit 1 when a check fails")
     a = ap.parse_args(argv)
     from pysphys.post import coefficients as co
+    from lbm_reference import confined_reference, read_collection
+    lbm_runs = read_collection(str(LBM_COLLECTION))
     window = co.parse_window(a.window) if a.window else None
     ref = REFERENCE[a.re]
     plt = pyplot()
@@ -193,14 +195,13 @@ def main(argv=None) -> int:
                                 f"|mean| below 0.05; {why}", (abs(s["cl_mean"]) < 0.05) if reached else None))
             checks.append(Check("Cl (max - min)/2 over the window (SPH pressure noise)", s["cl_amplitude"], 0.0,
                                 "informative", None))
-        checks += confined_checks(a.re, s)
+        checks += confined_checks(a.re, s, lbm_runs)
         # figure: Cd and Cl against time with the window
         fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
         ax[0].plot(t, cd, lw=1)
         ax[0].axhspan(co.confined_cd(ref["cd"][0], D, H), co.confined_cd(ref["cd"][1], D, H), color="g",
                       alpha=0.2, label="reference + 10 % blockage")
-        from lbm_reference import confined_reference
-        lbm = confined_reference(str(Path(__file__).resolve().parent / "lbm_confined.json"), float(a.re), "cd_mean")
+        lbm = confined_reference(lbm_runs, float(a.re), "cd_mean")
         if lbm is not None:
             ax[0].axhline(lbm["cd_mean"], color="k", ls="--", lw=1,
                           label=f"this channel by lattice Boltzmann (D = {lbm['n']} nodes)")
