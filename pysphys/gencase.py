@@ -716,29 +716,30 @@ def copy_data_files(def_path: str, out_dir: str) -> dict:
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, recover=True)
     root = etree.parse(def_path, parser).getroot()
     copied = {}
-    for el in root.iter():
-        if isinstance(el.tag, str) and el.tag == "parameter" and el.get("key") in ("DtFixedFile", "DtFixed"):
-            ref = (el.get("value") or "").strip()       # the dt table (v5 DtFixedFile; v4 DtFixed=<file>)
-            src = os.path.normpath(os.path.join(src_dir, ref)) if ref and not os.path.isabs(ref) else ""
-            dst = os.path.normpath(os.path.join(out_dir, ref)) if src else ""
-            if src and os.path.isfile(src) and src != dst:
-                os.makedirs(os.path.dirname(dst), exist_ok=True)
-                shutil.copyfile(src, dst)
-                copied["data:" + ref] = dst
-            continue
-        if not isinstance(el.tag, str) or el.tag not in _DATA_FILE_TAGS:
-            continue
-        if el.tag == "file" and not (el.getparent() is not None and str(el.getparent().tag).endswith("file")):
-            continue
-        ref = el.get("file") or el.get("name")
+
+    def copy(ref: str) -> None:
+        ref = (ref or "").strip()
         if not ref or os.path.isabs(ref):
-            continue
+            return
         src = os.path.normpath(os.path.join(src_dir, ref))
         dst = os.path.normpath(os.path.join(out_dir, ref))
         if os.path.isfile(src) and src != dst:
             os.makedirs(os.path.dirname(dst), exist_ok=True)
             shutil.copyfile(src, dst)
             copied["data:" + ref] = dst
+
+    for el in root.iter():
+        if not isinstance(el.tag, str):
+            continue
+        if el.tag == "parameter" and el.get("key") in ("DtFixedFile", "DtFixed"):
+            copy(el.get("value"))       # the dt table (v5 DtFixedFile; v4 DtFixed=<file>); a number is no file
+        elif el.tag in ("acctimesfile", "datafile") and el.getparent() is not None \
+                and el.getparent().tag == "accinput":
+            copy(el.get("value"))       # <accinput>'s acceleration table
+        elif el.tag in _DATA_FILE_TAGS:
+            if el.tag == "file" and not (el.getparent() is not None and str(el.getparent().tag).endswith("file")):
+                continue
+            copy(el.get("file") or el.get("name"))
     return copied
 
 

@@ -50,6 +50,7 @@ from .io.runout import RunOut, format_seconds, write_run_csv, write_runparts_csv
 from .neighbours import build_grid
 from .boundaries import floating as _ft
 from .particles import KIND_FIXED, KIND_FLOATING, KIND_FLUID, KIND_MOVING, Particles
+from .physics import accinput as _accinput
 from .physics import damping as _damping
 from .physics.interaction import InteractionOutputs, run_interaction
 from .physics.shifting import shifting_displacement
@@ -435,7 +436,7 @@ class Simulation:
                  casename: str = "Case", domain=None, blocks: ParticleBlocks | None = None, motion: Node | None = None,
                  inout=None, initialize: Node | None = None, case_dir: str = ".", case_file: str | None = None,
                  options: RunOptions | None = None, boundcorr=None, floatings=None, damping=(), wavepaddles=(),
-                 gauges=(), timeout=(), _resume_state: dict | None = None):
+                 gauges=(), timeout=(), accinputs=(), _resume_state: dict | None = None):
         t_setup = _time.perf_counter()
         self.opt = options or RunOptions()
         self.params, self.run_constants = apply_overrides(params, run, self.opt)
@@ -515,6 +516,8 @@ class Simulation:
         self.wavepaddles = tuple(wavepaddles)
         if self.wavepaddles:
             self.motion = self._setup_wave_paddles(self.motion)
+        # <special><accinputs>: accelerations added to chosen fluid mks or floating bodies (JDsAccInput)
+        self.accin = self._setup_accinputs(tuple(accinputs)) if accinputs else None
         # -- floating bodies (boundaries.floating; DualSPHysics RunFloating)
         self.ft = None
         self.ftacc = None
@@ -665,6 +668,8 @@ class Simulation:
                         tvisco=self.tvisco, tdensity=self.tdensity, tboundary=self.tboundary,
                         tshifting=self.tshifting, mk=p.mk,
                         noslip=self.tboundary == 2 and self.params.SlipMode == 2)
+        if self.accin is not None:       # JDsAccInput::RunCpu after the forces, at the step's start time
+            self.accin.apply(self.t, n, p.pos, p.vel, p.kind, p.mk, self.work.ace, KIND_FLUID, False)
         # the floating bodies' force with the τ this pass used (the exact reaction), before τ is updated
         self.ftacc = self._ft_forces()
         if self.tvisco == 2:
@@ -706,6 +711,18 @@ class Simulation:
         st.fwall[...] = fw
         st.twall[...] = tw
         self.work.ace[fidx] = acc + accw     # the floating particles' SPH acceleration enters dt (spec §3.8)
+        if self.accin is not None and any(a.bound for a in self.accin.inputs):
+            # <accinput mkbound=>: each particle's share massbody/count of the input acceleration
+            ain = np.zeros((n, 3))
+            self.accin.apply(self.t, n, p.pos, p.vel, p.kind, p.mk, ain, KIND_FLOATING, True)
+            ain = ain[fidx]
+            if self.is2d:
+                ain[:, 1] = 0.0
+            fa, ta = _ft.ft_sums(fidx, p.idp, ain, st.body, st.idp0, st.dist0, st.rot, 1.0, st.nbody)
+            massp = st.mass / np.maximum(np.bincount(st.body, minlength=st.nbody), 1)
+            force = force + fa * massp[:, None]
+            torque = torque + ta * massp[:, None]
+            self.work.ace[fidx] += ain
         return _ft.ft_accelerations(st, force + fw, torque + tw, self.gravity)
 
     def _ft_place(self) -> None:
@@ -748,6 +765,28 @@ class Simulation:
     def _ft_hold(self) -> bool:
         """Floating bodies are held before FtPause [s] (DualSPHysics runs them from TimeStep >= FtPause)."""
         return self.t < self.params.FtPause
+
+    def _setup_accinputs(self, inputs):
+        """The ``<accinput>`` entries as an :class:`~pysphys.physics.accinput.AccInputSet`; each mk must be a fluid
+        mk of the case (mkfluid=) or a floating body (mkbound=), as JDsAccInput::Init checks."""
+        kinds = {(b.kind == "fluid", b.mkrel): b.kind for b in self.blocks.blocks}
+        for a in inputs:
+            for mk in a.mks:
+                what = "mkbound" if a.bound else "mkfluid"
+                kind = kinds.get((not a.bound, mk))
+                if kind is None:
+                    raise CaseError(f"<accinput {what}=\"{mk}\">: the case has no {what} {mk}", self.case_file,
+                                    a.line, f"a {what} of the case's particles")
+                if a.bound and kind != "floating":
+                    raise CaseError(f"<accinput mkbound=\"{mk}\">: mkbound {mk} is a {kind} boundary, not a floating "
+                                    "body", self.case_file, a.line, "mkfluid=, or mkbound= of a floating body")
+        for a in inputs:
+            mks = ",".join(str(m) for m in a.mks)
+            notice(f"accinput {'mkbound' if a.bound else 'mkfluid'} {mks}: {len(a.times)} rows"
+                   + (f" from {a.file}" if a.file else "") + f", {a.tstart:g}-{a.tend:g} s, centre "
+                   f"({a.centre[0]:g},{a.centre[1]:g},{a.centre[2]:g}), global gravity "
+                   + ("on" if a.globalgravity else "off"))
+        return _accinput.AccInputSet(inputs, self.blocks.mkfluidfirst, self.blocks.mkboundfirst, self.gravity)
 
     def _dt(self) -> float:
         p = self.parts
@@ -1073,6 +1112,7 @@ class Simulation:
             "Motion": "yes" if self.motion is not None else "no",
             "InOut": f"{self.inout.nzones} zones" if self.inout is not None else "no",
             "Damping": f"{len(self.damping[0])} zones" if self.damping is not None else "no",
+            "AccInputs": f"{len(self.accin.inputs)} inputs" if self.accin is not None else "no",
             "Gauges": len(self.gauges) if self.gauges is not None else 0,
             "WavePaddles": ", ".join(f"{w.tag} mkbound {w.mkbound}"
                                      for w in self.wavepaddles) or "no",
@@ -1712,5 +1752,5 @@ def run_case(casebase: str, out_dir: str, **options) -> RunSummary:
                      blocks=ex.particles, motion=ex.motion, inout=ex.special.inout, initialize=ex.special.initialize,
                      case_dir=case.directory, case_file=xml, options=opt, boundcorr=boundcorr, floatings=floatings,
                      damping=ex.special.damping, wavepaddles=ex.special.wavepaddles, gauges=ex.special.gauges,
-                     timeout=ex.special.timeout, _resume_state=state)
+                     timeout=ex.special.timeout, accinputs=ex.special.accinputs, _resume_state=state)
     return sim.run()

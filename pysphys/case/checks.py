@@ -33,7 +33,6 @@ UNSUPPORTED: dict[tuple[str, str], tuple[str, bool]] = {
     ("special", "moorings"): ("MoorDynPlus moorings", True),
     ("special", "mlayerpistons"): ("multi-layer pistons", True),
     ("special", "relaxationzones"): ("relaxation zones", True),
-    ("special", "accinputs"): ("external acceleration inputs", True),
     ("special", "flexstrucs"): ("flexible structures", True),
     ("special", "forcepoints"): ("force points (mooring coupling)", True),
     ("special", "shifting"): ("the <special><shifting> section (use the Shifting parameters)", True),

@@ -30,7 +30,7 @@ from .model import (
     BoundCorr, BoundCorrZone, CaseDef, ConstantsDef, DampingZone, Definition, Execution, FlowVelocity, Geometry,
     ImposeRhop, ImposeVelocity, ImposeZsurf, InOutConfig, InOutZone, MkConfig, Node, ParticleBlock,
     ParticleBlocks, Parameters, RotateAdv, RotateAxis, Rotate2D, RunConstants, SimulationDomain, Special,
-    VelocityProfile, WavePaddle, ZoneGeometry, Gauge, GAUGE_TIMING, AwasConfig,
+    VelocityProfile, WavePaddle, ZoneGeometry, Gauge, GAUGE_TIMING, AwasConfig, AccInput,
 )
 
 _SKIP_ATTRS = ("comment", "units_comment")
@@ -593,6 +593,91 @@ def build_timeout(node: Node) -> tuple[tuple[float, float], ...]:
     return tuple(out)
 
 
+_ACCINPUT_CHILDREN = ("time", "acccentre", "globalgravity", "acctimes", "acctimesfile")
+_ACC_COLUMNS = ("linx", "liny", "linz", "angx", "angy", "angz")
+
+
+def build_accinputs(node: Node, case_dir: str) -> tuple[AccInput, ...]:
+    """``<special><accinputs>``: each ``<accinput mkfluid="0">`` or ``<accinput mkbound="10-15,20">`` with
+    ``<time start= end=>`` (default the whole run), ``<acccentre>``, ``<globalgravity value=>`` and either
+    ``<acctimes><timevalue time= linx= ... angz=>`` (missing values 0) or ``<acctimesfile value=>`` (rows time;
+    linx;liny;linz;angx;angy;angz — [s], [m/s²], [rad/s²]), as DualSPHysics' JDsAccInput reads them. The
+    2018 form (``<mkfluid value=>`` and ``<datafile value=>`` elements, which v5 refuses) is read too, with a
+    notice. One input per mk (JDsAccInput's rule)."""
+    out: list[AccInput] = []
+    seen: dict[tuple[bool, int], int] = {}
+    for c in node.children:
+        if c.tag != "accinput":
+            raise c.error(f"<{c.tag}> is not allowed in <accinputs>", "<accinput mkfluid=\"...\"> entries")
+        legacy_mk, legacy_file = c.child("mkfluid"), c.child("datafile")
+        for g in c.children:
+            if g.tag not in _ACCINPUT_CHILDREN and g.tag not in ("mkfluid", "datafile"):
+                raise g.error(f"<{g.tag}> is not a setting of <accinput>", ", ".join(_ACCINPUT_CHILDREN))
+        if c.has("mkbound") and c.has("mkfluid"):
+            raise c.error("<accinput> has both mkbound and mkfluid", "one of mkfluid=\"...\" or mkbound=\"...\"")
+        bound = c.has("mkbound")
+        if c.has("mkbound") or c.has("mkfluid"):
+            if legacy_mk is not None:
+                raise legacy_mk.error("<accinput> has both the mkfluid attribute and the 2018 <mkfluid> element",
+                                      "mkfluid=\"...\" on <accinput>")
+            mktext = c.get("mkbound" if bound else "mkfluid")
+        elif legacy_mk is not None:
+            mktext = legacy_mk.get("value")
+            notice(f"{c.where()}: 2018 form <accinput><mkfluid value=>: read as <accinput mkfluid=\"{mktext}\">")
+        else:
+            raise c.error("<accinput> names no particles", "mkfluid=\"...\" or mkbound=\"...\" (a list such as 0,2-4)")
+        mks = parse_mklist(mktext or "", c)
+        if not mks:
+            raise c.error(f"<accinput> mk list '{mktext}' is empty", "e.g. mkfluid=\"0\" or mkbound=\"10-15,20\"")
+        for mk in mks:
+            if (bound, mk) in seen:
+                raise c.error(f"an <accinput> for {'mkbound' if bound else 'mkfluid'}={mk} already exists (line "
+                              f"{seen[(bound, mk)]})", "one input per mk")
+            seen[(bound, mk)] = c.line
+        tn = c.child("time")
+        tstart = tn.float("start", 0.0) if tn is not None else 0.0
+        tend = tn.float("end", math.inf) if tn is not None and tn.has("end") else math.inf
+        if tend < tstart:
+            raise tn.error(f"<time start=\"{tstart:g}\" end=\"{tend:g}\">: end before start", "start <= end")
+        cn = c.child("acccentre")
+        centre = cn.vec() if cn is not None else (0.0, 0.0, 0.0)
+        gn = c.child("globalgravity")
+        if gn is None:
+            raise c.error("<accinput> needs <globalgravity value=\"0|1\">",
+                          "<globalgravity value=\"1\"/> (gravity kept) or \"0\" (gravity removed for these particles)")
+        ggrav = gn.bool("value")
+        tv, tf = c.child("acctimes"), c.child("acctimesfile") or legacy_file
+        if tv is not None and tf is not None:
+            raise c.error("<accinput> has both <acctimes> and <acctimesfile>", "one of them")
+        if tv is None and tf is None:
+            raise c.error("<accinput> has no acceleration table", "<acctimes><timevalue .../></acctimes> or "
+                          "<acctimesfile value=\"file.csv\"/>")
+        fname = ""
+        if tv is not None:
+            rows = []
+            for r in tv.children:
+                if r.tag != "timevalue":
+                    raise r.error(f"<{r.tag}> is not allowed in <acctimes>", "<timevalue time= linx= ... angz=>")
+                vals = (r.float("time"),) + tuple(r.float(k, 0.0) for k in _ACC_COLUMNS)
+                if rows and vals[0] < rows[-1][0]:
+                    raise r.error(f"time {vals[0]:g} is before the previous row's {rows[-1][0]:g}", "increasing times")
+                rows.append(vals)
+            if len(rows) < 2:
+                raise tv.error(f"<acctimes> has {len(rows)} <timevalue>", "at least 2 (the table is interpolated)")
+        else:
+            if tf is legacy_file:
+                notice(f"{tf.where()}: 2018 form <datafile value=>: read as <acctimesfile>")
+            fname = tf.get("value") or ""
+            if not fname:
+                raise tf.error(f"<{tf.tag}> has no value", f"<{tf.tag} value=\"file.csv\"/>")
+            rows = read_table(os.path.join(case_dir, fname), 7, tf)
+        out.append(AccInput(
+            bound=bound, mks=mks, centre=centre, globalgravity=ggrav, tstart=tstart, tend=tend,
+            times=tuple(r[0] for r in rows), acclin=tuple(tuple(r[1:4]) for r in rows),
+            accang=tuple(tuple(r[4:7]) for r in rows), file=fname, line=c.line))
+    return tuple(out)
+
+
 _BOX_DIRS = ("top", "bottom", "left", "right", "front", "back")
 
 
@@ -815,7 +900,8 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
     """
     fname = os.path.basename(path)
     if not os.path.isfile(path):
-        raise ref.error(f"<{ref.tag} file=\"{ref.get('file')}\">: file not found ({path})",
+        attr = "file" if ref.has("file") else "value"
+        raise ref.error(f"<{ref.tag} {attr}=\"{ref.get(attr)}\">: file not found ({path})",
                         "a file relative to the case directory")
     rows: list[tuple[float, ...]] = []
     with open(path, encoding="utf-8", errors="replace") as fh:
@@ -823,7 +909,8 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
             line = raw.split("#", 1)[0].strip()
             if not line:
                 continue
-            fields = [f.strip() for f in re.split(r"[;,]", line)]
+            # ';' or ',' (DualSPHysics' CSV); whitespace-separated columns are read as well
+            fields = [f.strip() for f in re.split(r"[;,]", line)] if re.search(r"[;,]", line) else line.split()
             while fields and fields[-1] == "":
                 fields.pop()
             try:
@@ -848,7 +935,7 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
     return rows
 
 
-_COLUMNS = {2: "time;v (or time;zsurf)", 5: "time;v;v2;z;z2", 7: "time;v;v2;v3;z;z2;z3"}
+_COLUMNS = {2: "time;v (or time;zsurf)", 5: "time;v;v2;z;z2", 7: "time;v;v2;v3;z;z2;z3 (accinput: time;linx;liny;linz;angx;angy;angz)"}
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -1322,8 +1409,9 @@ def load_case(path: str, dp: float | None = None, *, check: bool = True, definit
             wavepaddles=build_wavepaddles(sp.child("wavepaddles")) if sp.child("wavepaddles") is not None else (),
             gauges=build_gauges(sp.child("gauges")) if sp.child("gauges") is not None else (),
             timeout=build_timeout(sp.child("timeout")) if sp.child("timeout") is not None else (),
+            accinputs=build_accinputs(sp.child("accinputs"), case_dir) if sp.child("accinputs") is not None else (),
             other=tuple(c for c in sp.children if c.tag not in ("inout", "boundcorr", "initialize", "damping",
-                                                                "wavepaddles", "gauges", "timeout")),
+                                                                "wavepaddles", "gauges", "timeout", "accinputs")),
         )
 
     if dpv is not None:

@@ -454,6 +454,30 @@ class DampingZone:
 
 
 @dataclass(frozen=True)
+class AccInput:
+    """``<special><accinputs><accinput>`` (DualSPHysics' JDsAccInput): an acceleration added to the particles of
+    some mks — fluid (``mkfluid=``) or floating bodies (``mkbound=``) — between ``tstart`` and ``tend`` [s]:
+    the linear part ``acclin`` [m/s²] and, about ``centre`` [m], the terms of the angular acceleration ``accang``
+    [rad/s²] (dω/dt × r, ω × (ω × r), 2 ω × v with ω and the frame's linear velocity integrated from the table
+    as JDsAccInput does); gravity is removed from those particles when ``globalgravity`` is false.
+
+    ``times`` (n,), ``acclin`` and ``accang`` (n, 3) are the table (``<acctimes>`` or ``<acctimesfile>``, linear
+    in time, the end values outside it)."""
+
+    bound: bool                              # mkbound= (floating bodies) instead of mkfluid=
+    mks: tuple[int, ...]                     # mkfluid or mkbound values (not global mks)
+    centre: Vec3 = (0.0, 0.0, 0.0)
+    globalgravity: bool = True
+    tstart: float = 0.0
+    tend: float = math.inf
+    times: tuple[float, ...] = ()
+    acclin: tuple[Vec3, ...] = ()
+    accang: tuple[Vec3, ...] = ()
+    file: str = ""                           # the data file, "" for <acctimes>
+    line: int = 0
+
+
+@dataclass(frozen=True)
 class AwasConfig:
     """``<awas_zsurf>`` of a piston (active wave absorption, AWAS-Zsurf): the paddle's velocity is corrected by
     √(g/d)·(η_target − η_measured) from ``startawas`` on, η measured ``gaugex`` [m] in front of the paddle
@@ -561,6 +585,7 @@ class Special:
     wavepaddles: tuple[WavePaddle, ...] = ()  # <wavepaddles><piston>/<flap>
     gauges: tuple[Gauge, ...] = ()          # <gauges>: velocity, swl, maxz, force
     timeout: tuple[tuple[float, float], ...] = ()   # <timeout><tout time timeout>: the Part schedule
+    accinputs: tuple[AccInput, ...] = ()    # <accinputs><accinput>: external accelerations
     other: tuple[Node, ...] = ()            # other known sections kept for output-only features
 
 

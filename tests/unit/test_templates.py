@@ -202,3 +202,15 @@ def test_case_template_uses_every_geometry_command(parsed):
     assert box.require("size").float("x") == 2.0
     for name in ("Template_cube.stl", "Template_cube.ply", "Template_cube.vtk"):
         assert (DOC / name).is_file(), f"{name}: run doc/xml_format/make_template_meshes.py"
+
+
+def test_accinput_template_reads_as_documented(parsed):
+    """_FmtXML_AccInput.xml: a file input without gravity (its table gives linz) and an XML table with a time
+    window, the missing values 0; the data file is the template's own."""
+    a, b = parsed["_FmtXML_AccInput.xml"].execution.special.accinputs
+    assert (a.mks, a.bound, a.globalgravity, a.file, a.centre) == ((0,), False, False, "AccInput_table.csv",
+                                                                   (0.3, 0.0, 0.0))
+    assert len(a.times) == 5 and all(r[2] == -9.81 for r in a.acclin) and a.acclin[1][0] == 0.8
+    assert (b.mks, b.globalgravity, b.tstart, b.tend) == ((1,), True, 0.5, 2.0)
+    assert b.accang == ((0.0, 0.0, 0.0), (0.0, 0.4, 0.0), (0.0, -0.4, 0.0), (0.0, 0.0, 0.0))
+    assert all(r == (0.0, 0.0, 0.0) for r in b.acclin)
