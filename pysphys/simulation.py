@@ -719,10 +719,14 @@ class Simulation:
             if self.is2d:
                 ain[:, 1] = 0.0
             fa, ta = _ft.ft_sums(fidx, p.idp, ain, st.body, st.idp0, st.dist0, st.rot, 1.0, st.nbody)
-            massp = st.mass / np.maximum(np.bincount(st.body, minlength=st.nbody), 1)
+            massp = st.mass / np.array([max(b.count, 1) for b in st.bodies], float)
             force = force + fa * massp[:, None]
             torque = torque + ta * massp[:, None]
             self.work.ace[fidx] += ain
+        ext = _ft.ft_external(st, self.t)         # <linearforce>/<angularforce> (FtSumExternalForces)
+        if ext is not None:
+            force = force + ext[0]
+            torque = torque + ext[1]
         return _ft.ft_accelerations(st, force + fw, torque + tw, self.gravity)
 
     def _ft_place(self) -> None:
@@ -739,7 +743,7 @@ class Simulation:
         accelerations of the last pass, then place their particles."""
         if self.ftacc is None:
             return
-        update(self.ft, *self.ftacc, dt, self._ft_hold())
+        update(self.ft, *self.ftacc, dt, self._ft_hold(), _ft.ft_imposed(self.ft, self.t))
         self._ft_place()
 
     def _ft_normals(self) -> bool:
@@ -1747,7 +1751,7 @@ def run_case(casebase: str, out_dir: str, **options) -> RunSummary:
     floatings = None
     if any(b.kind == "floating" for b in ex.particles.blocks):
         floatings = _ft.floatings_from_case(ex.particles, case.floatings, pos=cb.pos, idp=cb.idp,
-                                        massbound=ex.constants.massbound, file=xml)
+                                        massbound=ex.constants.massbound, file=xml, case_dir=case.directory)
     sim = Simulation(parts, ex.constants, ex.parameters, out_dir, casename=case.name, domain=ex.simulationdomain,
                      blocks=ex.particles, motion=ex.motion, inout=ex.special.inout, initialize=ex.special.initialize,
                      case_dir=case.directory, case_file=xml, options=opt, boundcorr=boundcorr, floatings=floatings,

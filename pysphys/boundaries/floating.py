@@ -36,9 +36,16 @@ Deviations from DualSPHysics (said in doc/STATUS.md): the SPH sums use massbound
 the body's masspart (the force on the body is the exact reaction either way; the body accelerates with its own
 mass M = massbody); with mDBC the density of a floating particle with a normal comes from its ghost node, so
 wall contact then relies on the fluid between them; with translation or rotation DOF blocked, α solves the free block of the inertia matrix (DualSPHysics
-inverts the whole matrix and zeroes the blocked components afterwards); imposed velocities or forces
-(``linearvel``, ``angularvel``, ``linearforce``, ``angularforce``), DEM and Chrono, and floating bodies with
-periodic boundaries are refused with a clear error.
+inverts the whole matrix and zeroes the blocked components afterwards); DEM and Chrono, and floating bodies
+with periodic boundaries are refused with a clear error.
+
+Imposed motion and external forces (DualSPHysics' ``FtApplyImposedVel`` and ``FtSumExternalForces``): a
+``<floating>`` may carry ``<linearvel>``/``<angularvel>`` tables (``<vel time x y z>``, or ``file=`` with rows
+time;x;y;z) whose components, where not ``none``, replace the body's new velocity [m/s] / angular velocity
+[rad/s] after each update (the value at the step's start time; before the pause ends nothing moves), and
+``<linearforce>``/``<angularforce>`` tables (``<force time x y z>``) added to the fluid's force [N] and torque
+[N m] about the centre. Between rows: linear, except that a ``none`` row keeps its interval free and a row
+before a ``none`` holds its value (JLinearValue's special values); outside the table the first/last row.
 
 Layout: :class:`FloatingBody` (frozen, parsed from the processed Case.xml); :class:`FtState` (the bodies'
 mutable arrays, owned by the simulation like ``Particles``); numba ``ft_sums`` (serial reduction over the
@@ -78,6 +85,83 @@ class FloatingBody:
     angularvelini: tuple[float, float, float] = (0.0, 0.0, 0.0)
     translationdof: tuple[float, float, float] = (1.0, 1.0, 1.0)
     rotationdof: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    #: imposed velocities and external forces: (times, ((x, y, z), ...)) with NaN for ``none``, or None
+    linearvel: tuple | None = None
+    angularvel: tuple | None = None
+    linearforce: tuple | None = None
+    angularforce: tuple | None = None
+
+
+_FT_TABLES = {"linearvel": ("vel", True), "angularvel": ("vel", True), "linearforce": ("force", False),
+              "angularforce": ("force", False)}
+
+
+def _ft_table(node, tag: str, case_dir: str | None):
+    """``<linearvel|angularvel><vel time x y z/>`` or ``<linearforce|angularforce><force .../>`` of a
+    ``<floating>`` (or the table in ``file=``, rows time;x;y;z): (times, rows) with NaN for ``none`` (velocities
+    only; a missing value is 0), at least one row, times not decreasing."""
+    import os
+    sub, special = _FT_TABLES[tag]
+    rows = []
+    ref = node.get("file")
+    if ref:
+        path = ref if os.path.isabs(ref) or case_dir is None else os.path.join(case_dir, ref)
+        if not os.path.isfile(path):
+            raise node.error(f"<{tag} file=\"{ref}\">: file not found ({path})", "a file relative to the case")
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            for lineno, raw in enumerate(fh, start=1):
+                line = raw.split("#", 1)[0].strip()
+                if not line:
+                    continue
+                fields = [f for f in (line.replace(";", " ").replace(",", " ").split())]
+                try:
+                    vals = [math.nan if special and f.lower() == "none" else float(f) for f in fields]
+                except ValueError:
+                    if not rows:
+                        continue                   # a header line
+                    raise CaseError(f"'{line}' is not a row of numbers", os.path.basename(path), lineno,
+                                    "time;x;y;z" + (" (none for a free component)" if special else "")) from None
+                if len(vals) < 4:
+                    raise CaseError(f"row has {len(vals)} column(s), 4 are needed", os.path.basename(path), lineno,
+                                    "time;x;y;z")
+                rows.append((vals[0], tuple(vals[1:4])))
+    else:
+        for c in node.children:
+            if c.tag != sub:
+                raise c.error(f"<{c.tag}> is not allowed in <{tag}>", f"<{sub} time= x= y= z=> rows")
+            vals = []
+            for a in "xyz":
+                v = (c.get(a) or "").strip()
+                vals.append(math.nan if special and v.lower() == "none" else (c.float(a) if v else 0.0))
+            rows.append((c.float("time"), tuple(vals)))
+    if not rows:
+        raise node.error(f"<{tag}> has no rows", f"<{sub} time= x= y= z=> rows or file=")
+    for k in range(1, len(rows)):
+        if rows[k][0] < rows[k - 1][0]:
+            raise node.error(f"<{tag}>: time {rows[k][0]:g} is before the previous row's {rows[k - 1][0]:g}",
+                             "rows in increasing time")
+    return tuple(r[0] for r in rows), tuple(r[1] for r in rows)
+
+
+def ft_table_value(t: float, table) -> np.ndarray:
+    """The (3,) value of a ``_ft_table`` at time t, NaN where free: the first/last row outside the table;
+    inside, the interval (t_{k−1}, t_k] with t_k the first row time ≥ t: NaN if its first row is NaN, that row's
+    value if only the second one is, else linear (JLinearValue::GetValue3d with special values)."""
+    times, rows = table
+    vals = np.asarray(rows, float)
+    if t <= times[0]:
+        return vals[0].copy()
+    if t >= times[-1]:
+        return vals[-1].copy()
+    k = int(np.searchsorted(np.asarray(times), t, side="left"))
+    t0, t1 = times[k - 1], times[k]
+    v0, v1 = vals[k - 1], vals[k]
+    if t >= t1:
+        return v1.copy()
+    f = (t - t0) / (t1 - t0)
+    out = v0 + f * (v1 - v0)
+    out = np.where(np.isnan(v1), v0, out)
+    return np.where(np.isnan(v0), np.nan, out)
 
 
 def inertia_of(pos: np.ndarray, masspart: float, center) -> np.ndarray:
@@ -114,7 +198,7 @@ def _casedef_floating(floatings, mkbound: int):
 
 
 def floatings_from_case(particles, floatings=None, *, pos=None, idp=None, massbound=None,
-                        file: str | None = None) -> tuple[FloatingBody, ...]:
+                        file: str | None = None, case_dir: str | None = None) -> tuple[FloatingBody, ...]:
     """The floating bodies of a processed case.
 
     particles : the ``<execution><particles>`` blocks (:class:`~pysphys.case.model.ParticleBlocks`); a floating
@@ -180,6 +264,10 @@ def floatings_from_case(particles, floatings=None, *, pos=None, idp=None, massbo
                 if c is not None:
                     dflt = (1.0, 1.0, 1.0) if key.endswith("dof") else (0.0, 0.0, 0.0)
                     kw[key] = tuple(float(v) for v in c.vec(dflt))
+            for tag in _FT_TABLES:      # imposed velocities, external forces (the Case.xml block's win)
+                c = node.child(tag)
+                if c is not None:
+                    kw[tag] = _ft_table(c, tag, case_dir)
         for key in ("translationdof", "rotationdof"):
             if key in kw:
                 kw[key] = tuple(0.0 if v == 0 else 1.0 for v in kw[key])
@@ -371,28 +459,63 @@ def ft_accelerations(st: FtState, force, torque, gravity, rot=None):
     return acc * st.tdof, alpha * st.rdof
 
 
-def ft_predictor(st: FtState, acc, alpha, dt: float, hold: bool) -> None:
-    """Symplectic predictor: the state at t is kept in ``st.pre``; the bodies go to t + dt/2."""
+def ft_imposed(st: FtState, t: float):
+    """(velocity, angular velocity) (nb, 3) each imposed at time t, NaN where free; None when no body has an
+    imposed table."""
+    if not any(b.linearvel or b.angularvel for b in st.bodies):
+        return None
+    out = np.full((2, st.nbody, 3), np.nan)
+    for ib, b in enumerate(st.bodies):
+        for k, table in enumerate((b.linearvel, b.angularvel)):
+            if table:
+                out[k, ib] = ft_table_value(t, table)
+    return out[0], out[1]
+
+
+def ft_external(st: FtState, t: float):
+    """(force [N], torque [N m]) (nb, 3) of the bodies' ``linearforce``/``angularforce`` at time t; None when
+    no body has one."""
+    if not any(b.linearforce or b.angularforce for b in st.bodies):
+        return None
+    out = np.zeros((2, st.nbody, 3))
+    for ib, b in enumerate(st.bodies):
+        for k, table in enumerate((b.linearforce, b.angularforce)):
+            if table:
+                out[k, ib] = ft_table_value(t, table)
+    return out[0], out[1]
+
+
+def _impose(v, imposed):
+    """``v`` (nb, 3) with the imposed components (NaN = free) of ``imposed`` (nb, 3) or None."""
+    if imposed is None:
+        return v
+    return np.where(np.isnan(imposed), v, imposed)
+
+
+def ft_predictor(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -> None:
+    """Symplectic predictor: the state at t is kept in ``st.pre``; the bodies go to t + dt/2. ``imposed``:
+    (velocity, angular velocity) (nb, 3) each, NaN where free, replacing the new values (FtApplyImposedVel)."""
     st.pre = (st.center.copy(), st.fvel.copy(), st.fomega.copy(), st.rot.copy())
     if hold:
         return
     h = 0.5 * dt
     c0, v0, w0, r0 = st.pre
     st.center[...] = c0 + h * v0
-    st.fvel[...] = v0 + h * acc
-    st.fomega[...] = w0 + h * alpha
+    st.fvel[...] = _impose(v0 + h * acc, None if imposed is None else imposed[0])
+    st.fomega[...] = _impose(w0 + h * alpha, None if imposed is None else imposed[1])
     for b in range(st.nbody):
         st.rot[b] = rotation_matrix(h * w0[b]) @ r0[b]
 
 
-def ft_corrector(st: FtState, acc, alpha, dt: float, hold: bool) -> None:
-    """Symplectic corrector from ``st.pre`` (the state at t) with the accelerations at t + dt/2."""
+def ft_corrector(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -> None:
+    """Symplectic corrector from ``st.pre`` (the state at t) with the accelerations at t + dt/2 (``imposed`` as
+    in :func:`ft_predictor`; the centre and the rotation move with the imposed values)."""
     c0, v0, w0, r0 = st.pre
     st.pre = None
     if hold:
         return
-    v1 = v0 + dt * acc
-    w1 = w0 + dt * alpha
+    v1 = _impose(v0 + dt * acc, None if imposed is None else imposed[0])
+    w1 = _impose(w0 + dt * alpha, None if imposed is None else imposed[1])
     st.center[...] = c0 + 0.5 * dt * (v0 + v1)
     st.fvel[...] = v1
     st.fomega[...] = w1
@@ -400,13 +523,14 @@ def ft_corrector(st: FtState, acc, alpha, dt: float, hold: bool) -> None:
         st.rot[b] = rotation_matrix(0.5 * dt * (w0[b] + w1[b])) @ r0[b]
 
 
-def ft_verlet(st: FtState, acc, alpha, dt: float, hold: bool) -> None:
-    """Verlet step as DualSPHysics' ``FtCalcForcesRes``: c += dt V, V += dt A, Ω += dt α, R = rot(dt Ω) R."""
+def ft_verlet(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -> None:
+    """Verlet step as DualSPHysics' ``FtCalcForcesRes``: c += dt V, V += dt A, Ω += dt α, R = rot(dt Ω) R
+    (``imposed`` as in :func:`ft_predictor`)."""
     if hold:
         return
     st.center += dt * st.fvel
-    st.fvel += dt * acc
-    st.fomega += dt * alpha
+    st.fvel[...] = _impose(st.fvel + dt * acc, None if imposed is None else imposed[0])
+    st.fomega[...] = _impose(st.fomega + dt * alpha, None if imposed is None else imposed[1])
     for b in range(st.nbody):
         st.rot[b] = rotation_matrix(dt * st.fomega[b]) @ st.rot[b]
 

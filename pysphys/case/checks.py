@@ -306,10 +306,6 @@ def check_case(case: CaseDef, root: Node) -> None:
     check_parameters(case, root)
 
 
-#: <floating> children the pysphys solver refuses (boundaries.floating), with what they are
-UNSUPPORTED_FLOATING_OPTIONS = {
-    "linearvel": "imposed floating velocities (<linearvel>)",
-    "angularvel": "imposed floating velocities (<angularvel>)",
-    "linearforce": "external floating forces (<linearforce>)",
-    "angularforce": "external floating forces (<angularforce>)",
-}
+#: <floating> children the pysphys solver refuses (boundaries.floating), with what they are (none since the
+#: imposed velocities and external forces — linearvel, angularvel, linearforce, angularforce — run, session 13)
+UNSUPPORTED_FLOATING_OPTIONS: dict[str, str] = {}

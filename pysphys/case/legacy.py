@@ -277,6 +277,13 @@ def upgrade_normals(root: etree._Element, fname: str) -> None:
     nor = root.find("casedef/normals")
     if nor is None:
         return
+    # <norgeometry> settings written with value= (as v5.0 wrote them) instead of v=: the same setting
+    for geo in nor.findall("norgeometry"):
+        for c in geo:
+            if isinstance(c.tag, str) and c.tag != "geometryfile" and c.get("value") is not None \
+                    and c.get("v") is None:
+                c.set("v", c.get("value"))
+                del c.attrib["value"]
     direct = [c for c in nor if isinstance(c.tag, str) and c.tag in _V5_0_NORMALS]
     if not direct:
         return

@@ -438,6 +438,13 @@ def test_normals_in_the_v5_0_form(tmp_path):
     rb = run_gencase(str(tmp_path / "b" / "T_Def.xml"), str(tmp_path / "b" / "out" / "T"))
     assert np.any(ra.boundnor != 0)
     np.testing.assert_array_equal(ra.boundnor, rb.boundnor)
+    # a <norgeometry> whose settings are written with value= (a user's v5 case): the same normals
+    mixed = new.replace('<distanceh v="2.5" />', '<distanceh value="2.5" /><maxsizeh value="0" />')
+    assert mixed != new
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "T_Def.xml").write_text(mixed)
+    rc = run_gencase(str(tmp_path / "c" / "T_Def.xml"), str(tmp_path / "c" / "out" / "T"))
+    np.testing.assert_array_equal(ra.boundnor, rc.boundnor)
 
 
 def test_drawpoints_off_leaves_particles_and_bookkeeping_and_resetdraw(tmp_path):

@@ -264,24 +264,84 @@ def test_gencase_and_solver_run_a_case_with_a_floating_box(tmp_path):
     assert "Floatings" in (out / "Run.out").read_text()
 
 
-def test_imposed_floating_velocity_is_refused_in_one_line(tmp_path):
+def test_imposed_floating_velocity_through_the_xml_path(tmp_path):
+    """03's body with <linearvel> (x 1 m/s from the start, z free): validate lists it, gencase and the solver
+    run it, and the body moves at the imposed x velocity (FloatingMotion.csv)."""
     text = EX03.read_text().replace(
         '<floating mkbound="1" relativeweight="0.5" comment="a body half as dense as water" />',
         '<floating mkbound="1" relativeweight="0.5">\n                <linearvel>\n'
-        '                    <vel time="0" x="1" z="0" />\n                </linearvel>\n            </floating>')
+        '                    <vel time="0" x="0.2" y="0" z="none" />\n                </linearvel>\n            </floating>')
     assert "<linearvel>" in text
-    xml = tmp_path / "Bad_Def.xml"
+    xml = tmp_path / "Imp_Def.xml"
     xml.write_text(text)
-    r = _cli("validate", xml)                                   # validate says so before any run
-    assert r.returncode == 0 and "not supported by the pysphys solver: linearvel" in r.stdout
+    r = _cli("validate", xml)
+    assert r.returncode == 0 and "linearvel" in r.stdout and "not supported" not in r.stdout
     case = tmp_path / "g" / "Case"
     r = _cli("gencase", xml, case, "--dp", "0.1")
     assert r.returncode == 0, r.stderr
     r = _cli("solver", case, tmp_path / "o", "--tmax", "0.1")
-    assert r.returncode != 0
-    err = r.stderr.strip().splitlines()
-    assert len(err) == 1 and "Traceback" not in r.stderr
-    assert "linearvel" in err[0] and "Case.xml" in err[0] and "not supported" in err[0]
+    assert r.returncode == 0, r.stderr
+    m = _csv(tmp_path / "o" / "FloatingMotion.csv")
+    assert len(m["Time [s]"]) >= 2
+    np.testing.assert_allclose(m["Velx [m/s]"][1:], 0.2, atol=1e-12)
+    # from the first step on the centre moves at 0.2 m/s (the first step starts from the body's initial rest)
+    dx, dt = np.diff(m["Centerx [m]"]), np.diff(m["Time [s]"])
+    np.testing.assert_allclose(dx[1:], 0.2 * dt[1:], rtol=0, atol=1e-6)
+    assert 0.95 * 0.2 * dt[0] < dx[0] < 0.2 * dt[0]
+
+
+def test_ft_table_value_follows_jlinearvalue_special_values():
+    """none (NaN) starts a free interval; the row before a none holds its value; linear otherwise; the end rows
+    outside the table; at a row's time, that row (the first of duplicates)."""
+    from pysphys.boundaries.floating import ft_table_value
+    nan = math.nan
+    table = ((0.0, 1.0, 2.0, 2.0, 3.0), ((nan, 0, 0), (0.0, 0, 0), (0.3, 0, nan), (0.0, 1, 0), (nan, 2, 0)))
+    val = lambda t: ft_table_value(t, table)  # noqa: E731
+    assert np.isnan(val(0.5)[0]) and val(0.5)[1] == 0.0
+    np.testing.assert_allclose(val(1.5), [0.15, 0, 0])
+    np.testing.assert_allclose(val(2.0), [0.3, 0, nan])                  # the first row at t = 2
+    np.testing.assert_allclose(val(2.5), [0.0, 1.5, 0])                  # x: before a none, held; y linear
+    assert np.isnan(val(7.0)[0]) and val(7.0)[1] == 2.0 and np.isnan(val(-1.0)[0])
+
+
+def test_imposed_velocity_stops_and_releases_a_falling_body(tmp_path):
+    """A body in free fall, vz imposed 0 from 0.1 s to 0.2 s (none before and after, DualSPHysics' CaseMotionFloating
+    pattern): it falls, stops and hangs there, then falls again from rest; x and the spin stay free."""
+    parts, run, params, dom, b, box, c = _falling_box_case(2)
+    nan = math.nan
+    lin = ((0.0, 0.1, 0.2, 0.2), ((nan, nan, nan), (nan, nan, 0.0), (nan, nan, 0.0), (nan, nan, nan)))
+    b = dataclasses.replace(b, linearvel=lin)
+    out = tmp_path / "imp"
+    simulate(parts, run, params, str(out), domain=dom, tmax=0.3, tout=0.025, floatings=(b,))
+    m = _csv(out / "FloatingMotion.csv")
+    t, z, vz = m["Time [s]"], m["Centerz [m]"], m["Velz [m/s]"]
+    dt = 2e-3                                                            # about the step here: the switch lag
+    free = t < 0.1 - dt
+    np.testing.assert_allclose(vz[free], -9.81 * t[free], atol=1e-10)
+    held = (t > 0.1 + dt) & (t < 0.2 - dt)
+    assert held.sum() >= 3
+    np.testing.assert_allclose(vz[held], 0.0, atol=1e-12)
+    assert np.ptp(z[held]) < 1e-12 and z[held][0] == pytest.approx(c[2] - 0.5 * 9.81 * 0.1 ** 2, abs=0.03 * 0.049)
+    late = t > 0.2 + dt
+    assert np.all(np.diff(vz[late]) < 0) and vz[-1] == pytest.approx(-9.81 * 0.1, rel=0.05)
+    np.testing.assert_allclose(m["Omegay [rad/s]"], 2.0, atol=1e-12)
+
+
+def test_external_forces_hold_a_body_and_spin_it(tmp_path):
+    """<linearforce> = M g upwards holds a body against gravity exactly; <angularforce> T about y spins it at
+    ω̇ = T / I_yy."""
+    parts, run, params, dom, b, box, c = _falling_box_case(2, omega=0.0)
+    Iyy = np.reshape(b.inertia, (3, 3))[1, 1]
+    f = ((0.0, 1.0), ((0.0, 0.0, b.massbody * 9.81),) * 2)
+    tq = ((0.0, 1.0), ((0.0, 0.5 * Iyy, 0.0),) * 2)
+    b = dataclasses.replace(b, linearforce=f, angularforce=tq)
+    out = tmp_path / "ext"
+    simulate(parts, run, params, str(out), domain=dom, tmax=0.2, tout=0.05, floatings=(b,))
+    m = _csv(out / "FloatingMotion.csv")
+    t = m["Time [s]"]
+    np.testing.assert_allclose(m["Centerz [m]"], c[2], atol=1e-12)
+    np.testing.assert_allclose(m["Velz [m/s]"], 0.0, atol=1e-12)
+    np.testing.assert_allclose(m["Omegay [rad/s]"], 0.5 * t, atol=1e-10)
 
 
 def test_heavy_box_sinks_and_rests_on_the_bed(tmp_path):
