@@ -504,13 +504,12 @@ def generate(case: CaseDef, dp: float | None = None) -> GenCaseResult:
     pblocks = ParticleBlocks(np=n, nb=nb, nbf=nbf, mkboundfirst=mkboundfirst, mkfluidfirst=mkfluidfirst,
                              blocks=tuple(blocks))
 
-    # empty mk: drawn but completely overwritten
+    # empty mk: drawn but completely overwritten, or drawn outside the definition box
+    why = "later commands overwrote all of it, or it lies outside the definition box"
     for m in sorted(state.mk_fluid_used - set(fluid_mks)):
-        _warn(f"mkfluid {m} was drawn but has no particles left (later commands overwrote all of it)",
-              case.path, None)
+        _warn(f"mkfluid {m} was drawn but has no particles left ({why})", case.path, None)
     for m in sorted(state.mk_bound_used - set(bound_mks)):
-        _warn(f"mkbound {m} was drawn but has no particles left (later commands overwrote all of it)",
-              case.path, None)
+        _warn(f"mkbound {m} was drawn but has no particles left ({why})", case.path, None)
     if n == 0:
         raise CaseError("the case generates no particles", case.path, None,
                         "draw commands inside <definition> pointmin..pointmax")
@@ -695,7 +694,7 @@ def _write_outputs(res: GenCaseResult, out_base: str, def_path: str | None, elap
 
 
 #: Elements of ``<execution>``/``<motion>`` whose ``file``/``name`` attribute is a data file the solver reads.
-_DATA_FILE_TAGS = {"velocityfile", "velocityfile2", "velocityfile3", "zsurffile", "gridveldata", "file"}
+_DATA_FILE_TAGS = {"velocityfile", "velocityfile2", "velocityfile3", "zsurffile", "gridveldata", "meshdata", "file"}
 
 
 def copy_data_files(def_path: str, out_dir: str) -> dict:

@@ -404,9 +404,30 @@
                        extrapolated below / left of it; linear in time, the end records outside.
                      pysphys' older layout (rows time;x;z;vx;vz, one per node and time, clamped at
                      every edge) still loads.
-                     Not supported by pysphys, refused with their line: <meshdata> (DualSPHysics' MESH-IN:
-                     velocity or zsurf interpolated from mesh-data files) and <awas> (active wave absorption
-                     of a wave-making zone). -->
+                     MESH-IN (DualSPHysics' mesh data; pysphys/boundaries/inout/meshdata.py), instead of
+                     <gridveldata> and alone in <imposevelocity mode="3">:
+                       <meshdata file="data.csv">         mesh data, DualSPHysics' CSV layout JMeshTDatas-200817
+                           <magnitude v="true"/>           (true) the doc's flag; the file's DataType decides:
+                                                           float = a speed along the zone's direction,
+                                                           float3 = the velocity's components
+                           <reverse v="false"/>            (false) negates the data
+                           <initialtime v="0"/>            (0 s) data time = run time + initialtime
+                           <setpos x="0" y="0" z="0"/>     (0) moves the mesh
+                           <setvelmul x="1" y="1" z="1"/>  (1) scales an array named Vel (not VelDir)
+                           <setveladd x="0" y="0" z="0"/>  (0) adds to an array named Vel
+                           <timeloop tbegin="1" tend="5"/> loops the data from the row nearest tbegin
+                       </meshdata>
+                     (or the same as attributes: magnitude, reverse, initialtime, setx/y/z, setmulx/y/z,
+                     setaddx/y/z). The file: line 0 Format;DataName;DataUnits;DataType;Data12;Npt1;Npt2;
+                     Npt3;PtRef.x;..;Vec1.x;..;Vec3.z;DirDat.x;..; line 1 their values (JMeshTDatas-200817,
+                     float or float3, nodes PtRef + c1 Vec1 + c2 Vec2 + c3 Vec3, Data12 = uniform along axis 3);
+                     line 2 labels; then time;values rows, c1 fastest. Multilinear in space, clamped to the
+                     mesh; linear in time, the end rows held. The binary .mbi4 form is refused (write CSV).
+                     A level from mesh data: <imposezsurf mode="1"><meshdata file=...> with initialtime and
+                     setpos (2-D, or a single-column mesh: the value at the zone's centre; the 3-D level
+                     varying across the zone and timeloop are refused).
+                     Not supported by pysphys, refused with its line: <awas> (active wave absorption of a
+                     wave-making zone). -->
                 <inoutzone>
                     <refilling value="2" />
                     <inputtreatment value="1" />

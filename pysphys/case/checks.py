@@ -38,8 +38,6 @@ UNSUPPORTED: dict[tuple[str, str], tuple[str, bool]] = {
     ("special", "shifting"): ("the <special><shifting> section (use the Shifting parameters)", True),
     ("special", "vres"): ("variable resolution", True),
     ("special", "mdbc"): ("the <special><mdbc> section (use the Boundary and SlipMode parameters)", True),
-    ("imposevelocity", "meshdata"): ("MESH-IN velocity data", True),
-    ("imposezsurf", "meshdata"): ("MESH-IN zsurf data", True),
     ("imposevelocity", "awas"): ("AWAS active wave absorption", True),
     ("special", "savedt"): ("savedt (output only)", False),
     ("special", "outputparts"): ("outputparts filters (output only)", False),

@@ -30,7 +30,7 @@ from .model import (
     BoundCorr, BoundCorrZone, CaseDef, ConstantsDef, DampingZone, Definition, Execution, FlowVelocity, Geometry,
     ImposeRhop, ImposeVelocity, ImposeZsurf, InOutConfig, InOutZone, MkConfig, Node, ParticleBlock,
     ParticleBlocks, Parameters, RotateAdv, RotateAxis, Rotate2D, RunConstants, SimulationDomain, Special,
-    VelocityProfile, WavePaddle, ZoneGeometry, Gauge, GAUGE_TIMING, AwasConfig, AccInput,
+    VelocityProfile, WavePaddle, ZoneGeometry, Gauge, GAUGE_TIMING, AwasConfig, AccInput, MeshDataCfg,
 )
 
 _SKIP_ATTRS = ("comment", "units_comment")
@@ -1003,7 +1003,14 @@ def build_velocity(node: Node, case_dir: str) -> ImposeVelocity:
                               file=file, flowvelocity=flow, line=node.line)
     if mode == 2:
         return ImposeVelocity(mode=2, line=node.line)
-    # mode 3: interpolated from a grid file
+    # mode 3: interpolated from mesh data (MESH-IN) or from a grid file
+    md = node.child("meshdata")
+    if md is not None:
+        for c in node.children:
+            if c.tag != "meshdata":
+                raise c.error(f"<{c.tag}> is not allowed beside <meshdata> in <imposevelocity mode=\"3\">",
+                              "only <meshdata> (DualSPHysics' rule)")
+        return ImposeVelocity(mode=3, meshdata=build_meshdata(md, case_dir, velocity=True), line=node.line)
     gd = node.child("gridveldata")
     if gd is None:
         raise node.error("<imposevelocity mode=\"3\"> needs <gridveldata file=\"...\"/>", "<gridveldata file=\"...\"/>")
@@ -1014,6 +1021,62 @@ def build_velocity(node: Node, case_dir: str) -> ImposeVelocity:
     gz = node.child("gridposzero")
     return ImposeVelocity(mode=3, file=path, gridposzero=(gz.float("x", 0.0), gz.float("z", 0.0)) if gz else (0.0, 0.0),
                           line=node.line)
+
+
+_MESHDATA_VEL = ("magnitude", "reverse", "initialtime", "timeloop", "setpos", "setvelmul", "setveladd")
+_MESHDATA_ZSURF = ("initialtime", "timeloop", "setpos")
+
+
+def build_meshdata(node: Node, case_dir: str, velocity: bool) -> MeshDataCfg:
+    """``<meshdata file=...>`` (JMeshTDatasXml::ReadXmlVelExt / JSphInOutZsurf::ReadXml): options as attributes
+    (``magnitude``, ``reverse``, ``initialtime``, ``setx/y/z``, ``setmulx/y/z``, ``setaddx/y/z``) or, winning
+    over them, as children (``<magnitude v=>``, ``<reverse v=>``, ``<initialtime v=>``, ``<setpos x y z>``,
+    ``<setvelmul x y z>``, ``<setveladd x y z>``, ``<timeloop tbegin tend>``); a level takes initialtime,
+    timeloop and setpos only. Defaults: magnitude true, reverse false, initialtime 0, no offset, × 1, + 0."""
+    allowed = _MESHDATA_VEL if velocity else _MESHDATA_ZSURF
+    for c in node.children:
+        if c.tag not in allowed:
+            raise c.error(f"<{c.tag}> is not a setting of <meshdata>", ", ".join(allowed))
+    ref = node.get("file")
+    if not ref:
+        raise node.error("<meshdata> has no file", "<meshdata file=\"data.csv\">")
+    path = os.path.join(case_dir, ref)
+    if not os.path.isfile(path):
+        raise node.error(f"<meshdata file=\"{ref}\">: file not found ({path})", "a file relative to the case directory")
+
+    def flag(tag, default):
+        c = node.child(tag)
+        if c is not None:
+            return c.bool("v") if c.has("v") else c.bool("value")
+        return node.bool(tag, default)
+
+    def num(tag, default):
+        c = node.child(tag)
+        return c.value() if c is not None else node.float(tag, default)
+
+    def vec(tag, prefix, default):
+        c = node.child(tag)
+        if c is not None:
+            return c.vec(default)
+        return tuple(node.float(prefix + a, d) for a, d in zip("xyz", default))
+
+    tl = node.child("timeloop")
+    loop = None
+    if tl is not None:
+        if tl.has("tbegin") != tl.has("tend"):
+            raise tl.error("<timeloop> needs both tbegin and tend", "<timeloop tbegin=\"...\" tend=\"...\"/>")
+        if tl.has("tbegin"):
+            loop = (tl.float("tbegin"), tl.float("tend"))
+            if loop[0] >= loop[1]:
+                raise tl.error(f"<timeloop tbegin=\"{loop[0]:g}\" tend=\"{loop[1]:g}\">: tbegin is not before tend",
+                               "tbegin < tend")
+    if velocity:
+        return MeshDataCfg(file=path, magnitude=flag("magnitude", True), reverse=flag("reverse", False),
+                           initialtime=num("initialtime", 0.0), setpos=vec("setpos", "set", (0.0, 0.0, 0.0)),
+                           setvelmul=vec("setvelmul", "setmul", (1.0, 1.0, 1.0)),
+                           setveladd=vec("setveladd", "setadd", (0.0, 0.0, 0.0)), timeloop=loop, line=node.line)
+    return MeshDataCfg(file=path, initialtime=num("initialtime", 0.0), setpos=vec("setpos", "set", (0.0, 0.0, 0.0)),
+                       timeloop=loop, line=node.line)
 
 
 def build_zsurf(node: Node | None, case_dir: str, dp: float) -> ImposeZsurf:
@@ -1028,6 +1091,11 @@ def build_zsurf(node: Node | None, case_dir: str, dp: float) -> ImposeZsurf:
         return ImposeZsurf(mode=0, zsurf=node.require("zsurf").float("value"), **common)
     if mode == 1:
         zt, zf = node.child("zsurftimes"), node.child("zsurffile")
+        md = node.child("meshdata")
+        if md is not None:
+            if zt is not None or zf is not None:
+                raise md.error("<imposezsurf mode=\"1\"> has <meshdata> and a zsurf table", "one of them")
+            return ImposeZsurf(mode=1, meshdata=build_meshdata(md, case_dir, velocity=False), **common)
         if zt is not None:
             rows = [(tv.float("time"), tv.float("zsurf")) for tv in zt.all("timevalue")]
             if len(rows) < 2:

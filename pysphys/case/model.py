@@ -296,6 +296,24 @@ class FlowVelocity:
 
 
 @dataclass(frozen=True)
+class MeshDataCfg:
+    """``<meshdata>`` of ``<imposevelocity mode="3">`` or ``<imposezsurf mode="1">`` (MESH-IN; DualSPHysics'
+    JMeshTDatasXml): the mesh-data ``file`` (absolute path), ``magnitude`` (velocity data a speed along the zone's
+    direction), ``reverse``, ``initialtime`` [s], ``setpos`` [m], ``setvelmul``/``setveladd``, ``timeloop``
+    (tbegin, tend) or None. Read and applied by ``boundaries.inout.meshdata``."""
+
+    file: str
+    magnitude: bool = True
+    reverse: bool = False
+    initialtime: float = 0.0
+    setpos: Vec3 = (0.0, 0.0, 0.0)
+    setvelmul: Vec3 = (1.0, 1.0, 1.0)
+    setveladd: Vec3 = (0.0, 0.0, 0.0)
+    timeloop: tuple[float, float] | None = None
+    line: int = 0
+
+
+@dataclass(frozen=True)
 class ImposeVelocity:
     """``<imposevelocity mode=>``: 0 fixed, 1 variable (table or file), 2 extrapolated, 3 interpolated."""
 
@@ -306,6 +324,7 @@ class ImposeVelocity:
     file: str | None = None                         # mode 1 velocityfile* (already loaded into times/profiles) or mode 3 grid file
     flowvelocity: FlowVelocity | None = None
     gridposzero: tuple[float, float] = (0.0, 0.0)   # mode 3 (x, z)
+    meshdata: MeshDataCfg | None = None             # mode 3 with <meshdata> (MESH-IN) instead of <gridveldata>
     line: int = 0
 
 
@@ -325,6 +344,7 @@ class ImposeZsurf:
     zsurf: float | None = None                  # mode 0
     times: tuple[float, ...] = ()               # mode 1
     values: tuple[float, ...] = ()              # mode 1
+    meshdata: MeshDataCfg | None = None         # mode 1 from <meshdata> (MESH-IN) instead of a table
     zsurf0: float | None = None                 # mode 2 (required)
     zsurfmin: float | None = None               # mode 2 (default: lowest zone point)
     zsurffit: float = 0.0                       # mode 2, metres (0 = as v5.4)

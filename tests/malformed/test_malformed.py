@@ -65,7 +65,8 @@ EXPECT: dict[str, tuple[str, tuple[str, int | None] | None]] = {
     "m43_setfrdrawmode_auto.xml": ("<setfrdrawmode auto=\"true\"> (free-draw mode", None),
     "m44_shifting_advanced.xml": ("<parameter key=\"Shifting\" value=\"4\"> (advanced shifting) is not supported", None),
     "m45_mdbc_freeslip.xml": ("(mDBC free-slip) is not supported by pysphys", None),
-    "m46_meshdata_velocity.xml": ("<meshdata> (MESH-IN velocity data) is not supported", None),
+    # MESH-IN runs since session 13: the corpus' <meshdata> names a file that is not there
+    "m46_meshdata_velocity.xml": ("<meshdata file=\"mesh.csv\">: file not found", None),
     "m47_missing_timemax.xml": ("parameter 'TimeMax' is required by the solver", None),
     "m48_parameter_not_a_number.xml": ("<parameter key=\"TimeOut\" value=\"fast\"> is not a number", None),
     "m49_kernel_out_of_range.xml": ("<parameter key=\"Kernel\" value=\"3\"> is out of range (1..2)", None),

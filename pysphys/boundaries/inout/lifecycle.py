@@ -41,6 +41,7 @@ from ...neighbours import build_grid
 from ...particles import KIND_FLUID, Particles
 from . import classify as cl
 from . import impose as im
+from . import meshdata
 from . import vtkout
 from . import zones as zg
 from .refill import refill_depth
@@ -194,14 +195,17 @@ def inout_setup(cfg: InOutConfig, parts: Particles, sc, *, is2d: bool, domain_mi
     st.vt_ptr = np.concatenate([[0], np.cumsum([len(t) for t, _ in vt])]).astype(np.int64)
     st.vt_times = np.concatenate([t for t, _ in vt]) if st.vt_ptr[-1] else np.zeros(0)
     st.vt_coef = np.vstack([c for _, c in vt]) if st.vt_ptr[-1] else np.zeros((0, 3))
-    # zsurf tables (mode 0: one record; mode 1: the table)
+    # zsurf tables (mode 0: one record; mode 1: the table, or the level of mesh data at the zone's centre)
     zt = []
+    k_of = {id(z): k for k, z in enumerate(cfg.zones)}
     for z in cfg.zones:
         zs = z.zsurf
         if zs.mode == 0:
             if zs.zsurf is None:
                 raise CaseError("<imposezsurf mode=\"0\"> needs <zsurf value=>", file, zs.line, "<zsurf value=/>")
             zt.append((np.zeros(1), np.array([zs.zsurf], float)))
+        elif zs.mode == 1 and zs.meshdata is not None:
+            zt.append(_zsurf_from_mesh(k_of[id(z)], z, pts_list[k_of[id(z)]], st, file))
         elif zs.mode == 1:
             if len(zs.times) == 0:
                 raise CaseError("<imposezsurf mode=\"1\"> needs a zsurf table", file, zs.line,
@@ -239,9 +243,11 @@ def inout_setup(cfg: InOutConfig, parts: Particles, sc, *, is2d: bool, domain_mi
     st.lev_z = np.concatenate(lev) if lev else np.zeros(0)
     st.lev_ptr = np.concatenate([[0], np.cumsum(lev_n)]).astype(np.int64)
 
-    # interpolated velocity grids (mode 3)
+    # interpolated velocity grids (mode 3) and mesh data (MESH-IN)
     for k, z in enumerate(cfg.zones):
-        if z.velocity.mode == 3:
+        if z.velocity.mode == 3 and z.velocity.meshdata is not None:
+            st.meshes[k] = _velocity_mesh(k, z.velocity.meshdata, st.zone_dir[k], file)
+        elif z.velocity.mode == 3:
             if not z.velocity.file:
                 raise CaseError(f"inlet/outlet zone {k}: <imposevelocity mode=\"3\"> needs <gridveldata file=>",
                                 file, z.velocity.line or z.line, "<gridveldata file=/>")
@@ -617,6 +623,9 @@ def _impose(st: InOutState, parts: Particles, sc, t: float, grid=None, domain=No
                 if st.zone_refilling[k] == 0:
                     u = np.where(z > zs, 0.0, u)
                 vel[idx] = u[:, None] * n_k[None, :]
+        elif vm == 3 and k in st.meshes:
+            md, t0 = st.meshes[k]
+            vel[idx] = meshdata.mesh_velocity(md, t + t0, p, n_k)
         elif vm == 3:
             gt, gx, gzs, gv, glay = st.grids[k]
             vxz = im.grid_velocity(gt, gx, gzs, gv, t, p[:, 0], z, layout=glay)
@@ -769,3 +778,40 @@ def inout_save_zsurf_vtk(state: InOutState, dirout: str, ipart: int) -> str | No
             zid.append(k)
     path = os.path.join(dirout, f"InOut_Zsurf_{ipart:04d}.vtk")
     return vtkout.write_points(path, np.array(pts), {"Zsurf": np.array(zsv), "Zone": np.array(zid, np.int32)})
+
+
+def _velocity_mesh(k: int, cfg, direction, file):
+    """(MeshTData, initialtime) of zone k's ``<meshdata>`` velocity, its load-time options applied."""
+    try:
+        md = meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
+    except CaseError as e:
+        raise CaseError(f"inlet/outlet zone {k}: {e.message}", e.file or file, e.line, e.expected) from None
+    if md.ncomp == 1 and not np.any(np.asarray(direction) != 0.0):
+        raise CaseError(f"inlet/outlet zone {k}: a velocity magnitude needs the zone's direction", file, cfg.line,
+                        "a zone with a direction")
+    meshdata.apply_velocity_options(md, cfg.setpos, cfg.reverse, cfg.setvelmul, cfg.setveladd)
+    return md, float(cfg.initialtime)
+
+
+def _zsurf_from_mesh(k: int, z, pts, st, file):
+    """(times, levels) of zone k's ``<imposezsurf mode="1"><meshdata>``: the mesh's level at the zone's centre
+    (2-D, or a mesh of one (axis 1, axis 2) column; JSphInOutZsurf's uniform case)."""
+    cfg = z.zsurf.meshdata
+    try:
+        md = meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
+    except CaseError as e:
+        raise CaseError(f"inlet/outlet zone {k}: {e.message}", e.file or file, e.line, e.expected) from None
+    if md.ncomp != 1:
+        raise CaseError(f"inlet/outlet zone {k}: the level's mesh data holds 3 components", cfg.file, None,
+                        "a float array (one level per node)")
+    if not st.is2d and int(md.npt[0] * md.npt[1]) > 1:
+        raise CaseError(f"inlet/outlet zone {k}: a 3-D level varying across the zone from mesh data is not "
+                        "supported by pysphys", file, cfg.line,
+                        "a mesh of a single column (Npt1 = Npt2 = 1), a 2-D case, or <zsurftimes>")
+    md.ptref = md.ptref + np.asarray(cfg.setpos, float)
+    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    times, values = meshdata.zsurf_table(md, centre, cfg.initialtime)
+    if md.loop is not None:
+        raise CaseError(f"inlet/outlet zone {k}: <timeloop> of a level from mesh data is not supported by pysphys",
+                        file, cfg.line, "the level's rows written out over the whole run")
+    return times, values

@@ -55,13 +55,15 @@ class InOutState:
     def __init__(self):
         #: zone -> (times, xs, zs, vel, layout) of a mode-3 velocity grid (``impose.VelGrid``)
         self.grids: dict[int, tuple] = {}
+        #: zone -> (MeshTData, initialtime) of a mode-3 velocity from mesh data (``meshdata``, MESH-IN)
+        self.meshes: dict[int, tuple] = {}
 
     # -- serialisation ---------------------------------------------------------------------------------
     def to_dict(self) -> dict[str, np.ndarray]:
         """Plain arrays (0-d for scalars), np.savez-able; keys are the attribute names (+ ``gridK_*``)."""
         out: dict[str, np.ndarray] = {}
         for name, value in self.__dict__.items():
-            if name == "grids":
+            if name in ("grids", "meshes"):
                 continue
             if name in SCALARS:
                 out[name] = np.asarray(value)
@@ -74,6 +76,11 @@ class InOutState:
             out[f"grid{k}_zs"] = zs.copy()
             out[f"grid{k}_vel"] = v.copy()
             out[f"grid{k}_layout"] = np.asarray(int(layout), dtype=np.int64)
+        from .meshdata import to_arrays
+        out["mesh_zones"] = np.array(sorted(self.meshes), dtype=np.int64)
+        for k, (md, t0) in self.meshes.items():
+            out.update(to_arrays(md, f"mesh{k}"))
+            out[f"mesh{k}_t0"] = np.asarray(float(t0))
         return out
 
     @classmethod
@@ -83,6 +90,8 @@ class InOutState:
         keys = list(d.keys())
         for name in keys:
             if name.startswith("grid") and (name == "grid_zones" or "_" in name and name[4:].split("_")[0].isdigit()):
+                continue
+            if name.startswith("mesh") and (name == "mesh_zones" or "_" in name and name[4:].split("_")[0].isdigit()):
                 continue
             v = np.asarray(d[name])
             if name in SCALARS:
@@ -96,6 +105,10 @@ class InOutState:
                 # states saved before the layout flag hold pysphys-layout grids (0)
                 layout = int(np.asarray(d[f"grid{k}_layout"]).item()) if f"grid{k}_layout" in keys else 0
                 st.grids[int(k)] = (*arrays, layout)
+        if "mesh_zones" in keys:
+            from .meshdata import from_arrays
+            for k in np.asarray(d["mesh_zones"]).tolist():
+                st.meshes[int(k)] = (from_arrays(d, f"mesh{k}"), float(np.asarray(d[f"mesh{k}_t0"]).item()))
         return st
 
     # -- helpers -------------------------------------------------------------------------------------------
