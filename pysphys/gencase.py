@@ -694,7 +694,8 @@ def _write_outputs(res: GenCaseResult, out_base: str, def_path: str | None, elap
 
 
 #: Elements of ``<execution>``/``<motion>`` whose ``file``/``name`` attribute is a data file the solver reads.
-_DATA_FILE_TAGS = {"velocityfile", "velocityfile2", "velocityfile3", "zsurffile", "gridveldata", "meshdata", "file"}
+_DATA_FILE_TAGS = {"velocityfile", "velocityfile2", "velocityfile3", "zsurffile", "gridveldata", "meshdata",
+                   "propertyfile", "file"}
 
 
 def copy_data_files(def_path: str, out_dir: str) -> dict:
@@ -750,6 +751,10 @@ def run_gencase(def_path: str, out_base: str, dp: float | None = None) -> GenCas
     case = load_case(def_path, dp=dp, definition=True)
     res = generate(case, dp)
     b = res.blocks
+    if case.properties is not None or case.floatings is not None:
+        # GenCase checks the <properties> links: every property named must exist (JCaseProperties::CheckLinks)
+        from .case.properties import linked_properties
+        linked_properties(case.properties, case.floatings, case.directory, b.mkboundfirst, b.mkfluidfirst)
     notice(f"{res.case.name}: np={b.np} (boundary {b.nb}, fluid {b.np - b.nb}), dp={res.dp:g}, "
            f"h={res.constants.run.h:g}")
     write_outputs(res, out_base, def_path, time.perf_counter() - t0)

@@ -436,7 +436,7 @@ class Simulation:
                  casename: str = "Case", domain=None, blocks: ParticleBlocks | None = None, motion: Node | None = None,
                  inout=None, initialize: Node | None = None, case_dir: str = ".", case_file: str | None = None,
                  options: RunOptions | None = None, boundcorr=None, floatings=None, damping=(), wavepaddles=(),
-                 gauges=(), timeout=(), accinputs=(), _resume_state: dict | None = None):
+                 gauges=(), timeout=(), accinputs=(), dem_materials=None, _resume_state: dict | None = None):
         t_setup = _time.perf_counter()
         self.opt = options or RunOptions()
         self.params, self.run_constants = apply_overrides(params, run, self.opt)
@@ -523,9 +523,6 @@ class Simulation:
         self.ftacc = None
         self.ft_rows: list[dict] = []
         if np.any(parts.kind[:n] == KIND_FLOATING):
-            if any(self.periodic):
-                raise CaseError("floating bodies with periodic boundaries are not supported by pysphys", case_file,
-                                None, "no periodicity, or no <floatings>")
             bodies = floatings if floatings is not None else _ft.floatings_from_case(
                 self.blocks, None, pos=parts.pos[:n], idp=parts.idp[:n], massbound=sc.massbound, file=case_file)
             self.ft = _ft.ft_setup(bodies, parts.pos, parts.idp, parts.kind, n,
@@ -533,6 +530,16 @@ class Simulation:
             if self.tboundary == 2 and np.any(parts.boundnor[:n][parts.kind[:n] == KIND_FLOATING] != 0):
                 warn("mDBC floating bodies: their particles take the ghost-node density, so contact with a wall "
                      "relies on the fluid between them (DBC floating particles press on walls directly)")
+        # RigidAlgorithm: 1 SPH contact (DBC pairs), 0 none (collision-free), 2 DEM (DualSPHysics' FTMODE_Ext)
+        self.ft_contact = self.ft is None or p.RigidAlgorithm == 1
+        self.dem = None
+        self.demdtforce = sc.dtini          # DualSPHysics' DemDtForce (the step's part the friction spring sees)
+        if p.RigidAlgorithm == 2:
+            if self.ft is None:
+                warn("RigidAlgorithm 2 (DEM) is not used: the case has no floating bodies", case_file,
+                     (p.lines or {}).get("RigidAlgorithm"))
+            else:
+                self.dem = self._dem_tables(dem_materials, case_file)
         self.inout = None
         self.inout_cfg = inout
         self.work = InteractionOutputs(parts.capacity)
@@ -667,7 +674,7 @@ class Simulation:
         run_interaction(p.pos, p.vel, p.rhop, p.kind, p.tau, n, self.grid, self.sc, self.work,
                         tvisco=self.tvisco, tdensity=self.tdensity, tboundary=self.tboundary,
                         tshifting=self.tshifting, mk=p.mk,
-                        noslip=self.tboundary == 2 and self.params.SlipMode == 2)
+                        noslip=self.tboundary == 2 and self.params.SlipMode == 2, contact=self.ft_contact)
         if self.accin is not None:       # JDsAccInput::RunCpu after the forces, at the step's start time
             self.accin.apply(self.t, n, p.pos, p.vel, p.kind, p.mk, self.work.ace, KIND_FLUID, False)
         # the floating bodies' force with the τ this pass used (the exact reaction), before τ is updated
@@ -695,17 +702,31 @@ class Simulation:
         # the fluid (buffers included) and, for contact, the fixed and moving walls and the other bodies (DBC
         # pairs, as DualSPHysics computes floating-bound and floating-floating pairs without DEM/Chrono)
         m_fluid = np.where(kind == KIND_FLUID, sc.massfluid, 0.0)
-        m_wall = np.where(kind < KIND_FLOATING, sc.massbound, 0.0)
         acc = boundary_ace(p.pos, p.vel, p.rhop, self.work.press, m_fluid, fidx, p.tau, *args)
-        accw = boundary_ace(p.pos, p.vel, p.rhop, self.work.press, m_wall, fidx, p.tau, *args)
-        if st.nbody > 1:                     # the other bodies' particles (contact between bodies)
-            m_ft = np.where(kind == KIND_FLOATING, sc.massbound, 0.0)
-            accw += boundary_ace(p.pos, p.vel, p.rhop, self.work.press, m_ft, fidx, p.tau, *args, p.mk)
+        if self.ft_contact:
+            m_wall = np.where(kind < KIND_FLOATING, sc.massbound, 0.0)
+            accw = boundary_ace(p.pos, p.vel, p.rhop, self.work.press, m_wall, fidx, p.tau, *args)
+            if st.nbody > 1:                     # the other bodies' particles (contact between bodies)
+                m_ft = np.where(kind == KIND_FLOATING, sc.massbound, 0.0)
+                accw += boundary_ace(p.pos, p.vel, p.rhop, self.work.press, m_ft, fidx, p.tau, *args, p.mk)
+        else:                                    # RigidAlgorithm 0 / 2: no SPH contact; DEM below for 2
+            accw = np.zeros_like(acc)
         if self.is2d:
             acc[:, 1] = 0.0
             accw[:, 1] = 0.0
         force, torque = _ft.ft_sums(fidx, p.idp, acc, st.body, st.idp0, st.dist0, st.rot, sc.massbound, st.nbody)
         fw, tw = _ft.ft_sums(fidx, p.idp, accw, st.body, st.idp0, st.dist0, st.rot, sc.massbound, st.nbody)
+        if self.dem is not None:                 # DEM contact (JSphCpu::InteractionForcesDEM), a = F / masspart
+            from .physics.dem import dem_ace
+            adem, rates = dem_ace(fidx, p.pos, p.vel, p.kind, p.mk, *self.dem, g.posmin, g.cellsize, g.ncells,
+                                  g.cellbegin, g.periodic, g.period, sc.kernelsize2, sc.dp, self.demdtforce)
+            if self.is2d:
+                adem[:, 1] = 0.0
+            fd, td = _ft.ft_sums(fidx, p.idp, adem, st.body, st.idp0, st.dist0, st.rot, 1.0, st.nbody)
+            mp = np.array([b.masspart for b in st.bodies], float)[:, None]
+            fw, tw = fw + fd * mp, tw + td * mp
+            accw = accw + adem
+            self.work.viscdt[fidx] = np.maximum(self.work.viscdt[fidx], rates)
         st.face[...] = force
         st.ftorque[...] = torque
         st.fwall[...] = fw
@@ -744,6 +765,8 @@ class Simulation:
         if self.ftacc is None:
             return
         update(self.ft, *self.ftacc, dt, self._ft_hold(), _ft.ft_imposed(self.ft, self.t))
+        if any(self.periodic):           # a centre that leaves through a periodic side comes back at the other
+            _ft.ft_wrap_centres(self.ft, self.posmin, self.posmax, self.periodic, self.period)
         self._ft_place()
 
     def _ft_normals(self) -> bool:
@@ -769,6 +792,35 @@ class Simulation:
     def _ft_hold(self) -> bool:
         """Floating bodies are held before FtPause [s] (DualSPHysics runs them from TimeStep >= FtPause)."""
         return self.t < self.params.FtPause
+
+    def _dem_tables(self, materials, case_file):
+        """Per global mk: body flag (1 floating, 0 wall, −1 none), body mass, particle mass, τ, e, μ (DualSPHysics'
+        StDemData: walls have mass 0 and massbound per particle; bodies massbody and masspart)."""
+        if not materials:
+            raise CaseError("RigidAlgorithm 2 (DEM) needs the materials of the floating bodies and the walls",
+                            case_file, (self.params.lines or {}).get("RigidAlgorithm"),
+                            "<properties> linking every boundary mk to a material (Young_Modulus, PoissonRatio, "
+                            "Restitution_Coefficient, Kfric)")
+        size = int(max(int(b.mk) for b in self.blocks.blocks)) + 1
+        body = np.full(size, -1, np.int64)
+        mass, massp, tau, rest, mu = (np.zeros(size) for _ in range(5))
+        floating = {b.mk: b for b in self.ft.bodies}
+        for b in self.blocks.blocks:
+            if b.kind == "fluid":
+                continue
+            mat = materials.get(b.mk)
+            if mat is None:
+                raise CaseError(f"DEM: no material for mk={b.mk} (mkbound={b.mkrel})", case_file, None,
+                                "a <property> linked to every boundary mk")
+            fb = floating.get(b.mk)
+            body[b.mk] = 1 if fb is not None else 0
+            mass[b.mk] = fb.massbody if fb is not None else 0.0
+            massp[b.mk] = fb.masspart if fb is not None else self.sc.massbound
+            tau[b.mk], rest[b.mk], mu[b.mk] = mat.tau, mat.restitu, mat.kfric
+            notice(f"DEM mk={b.mk} (mkbound={b.mkrel}, {b.kind}{', ' + mat.names if mat.names else ''}): "
+                   f"Young_Modulus {mat.young:g} Pa, PoissonRatio {mat.poisson:g}, Kfric {mat.kfric:g}, "
+                   f"Restitution {mat.restitu:g}")
+        return body, mass, massp, tau, rest, mu
 
     def _setup_accinputs(self, inputs):
         """The ``<accinput>`` entries as an :class:`~pysphys.physics.accinput.AccInputSet`; each mk must be a fluid
@@ -976,6 +1028,7 @@ class Simulation:
             self._interact()
             t0 = _time.perf_counter()
             dt = self._dt()
+            self.demdtforce = dt                 # Verlet: the contact of the next step sees this step's dt
             if self.awas:
                 self._awas_prepare(dt)
             self._shift(dt)
@@ -997,6 +1050,7 @@ class Simulation:
             n = p.n
             if self.pre is None or len(self.pre[2]) < p.capacity:
                 self.pre = (np.zeros((p.capacity, 3)), np.zeros((p.capacity, 3)), np.zeros(p.capacity))
+            self.demdtforce = 0.5 * dt           # DualSPHysics: DemDtForce = dt/2 in the predictor, dt in the corrector
             self._interact()
             t0 = _time.perf_counter()
             dt_p = self._dt()
@@ -1017,6 +1071,7 @@ class Simulation:
             self._apply_order(order, self.pre)
             self.timings["neighbours"] += _time.perf_counter() - t1
             # DualSPHysics repeats the mDBC pass before the corrector only for SlipMode 2-3
+            self.demdtforce = dt
             self._interact(mdbc=self.tboundary == 2 and self.params.SlipMode == 2)
             t0 = _time.perf_counter()
             dt_c = self._dt()
@@ -1121,7 +1176,9 @@ class Simulation:
             "WavePaddles": ", ".join(f"{w.tag} mkbound {w.mkbound}"
                                      for w in self.wavepaddles) or "no",
             "Floatings": (f"{self.ft.nbody} bodies (mk {', '.join(str(b.mk) for b in self.ft.bodies)}), "
-                          f"FtPause {p.FtPause:g} s") if self.ft is not None else "no",
+                          f"FtPause {p.FtPause:g} s, RigidAlgorithm {p.RigidAlgorithm} "
+                          f"({ {0: 'collision-free', 1: 'SPH', 2: 'DEM'}.get(p.RigidAlgorithm, '?') })")
+            if self.ft is not None else "no",
             "Threads": self.threads,
         }
 
@@ -1752,9 +1809,14 @@ def run_case(casebase: str, out_dir: str, **options) -> RunSummary:
     if any(b.kind == "floating" for b in ex.particles.blocks):
         floatings = _ft.floatings_from_case(ex.particles, case.floatings, pos=cb.pos, idp=cb.idp,
                                         massbound=ex.constants.massbound, file=xml, case_dir=case.directory)
+    dem = None
+    if floatings and ex.parameters.RigidAlgorithm == 2:
+        from .case.properties import dem_materials
+        dem = dem_materials(case.properties, case.floatings, case.directory, ex.particles, xml)
     sim = Simulation(parts, ex.constants, ex.parameters, out_dir, casename=case.name, domain=ex.simulationdomain,
                      blocks=ex.particles, motion=ex.motion, inout=ex.special.inout, initialize=ex.special.initialize,
                      case_dir=case.directory, case_file=xml, options=opt, boundcorr=boundcorr, floatings=floatings,
                      damping=ex.special.damping, wavepaddles=ex.special.wavepaddles, gauges=ex.special.gauges,
-                     timeout=ex.special.timeout, accinputs=ex.special.accinputs, _resume_state=state)
+                     timeout=ex.special.timeout, accinputs=ex.special.accinputs, dem_materials=dem,
+                     _resume_state=state)
     return sim.run()

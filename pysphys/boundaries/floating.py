@@ -36,8 +36,8 @@ Deviations from DualSPHysics (said in doc/STATUS.md): the SPH sums use massbound
 the body's masspart (the force on the body is the exact reaction either way; the body accelerates with its own
 mass M = massbody); with mDBC the density of a floating particle with a normal comes from its ghost node, so
 wall contact then relies on the fluid between them; with translation or rotation DOF blocked, α solves the free block of the inertia matrix (DualSPHysics
-inverts the whole matrix and zeroes the blocked components afterwards); DEM and Chrono, and floating bodies
-with periodic boundaries are refused with a clear error.
+inverts the whole matrix and zeroes the blocked components afterwards); Chrono is refused with a clear error.
+With periodic boundaries a centre that leaves through a periodic side is brought back with the particles' shift.
 
 Imposed motion and external forces (DualSPHysics' ``FtApplyImposedVel`` and ``FtSumExternalForces``): a
 ``<floating>`` may carry ``<linearvel>``/``<angularvel>`` tables (``<vel time x y z>``, or ``file=`` with rows
@@ -533,6 +533,21 @@ def ft_verlet(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -> N
     st.fomega[...] = _impose(st.fomega + dt * alpha, None if imposed is None else imposed[1])
     for b in range(st.nbody):
         st.rot[b] = rotation_matrix(dt * st.fomega[b]) @ st.rot[b]
+
+
+def ft_wrap_centres(st: FtState, posmin, posmax, periodic, period) -> None:
+    """Bring the bodies' centres (and the predictor's saved ones) back into the domain on periodic axes, with
+    the same shift vectors as the particles (``integrators.wrap_and_check``); the particles, placed from the
+    centre, then straddle the boundary and are wrapped one by one."""
+    for arr in (st.center,) + ((st.pre[0],) if st.pre is not None else ()):
+        for b in range(st.nbody):
+            for k in range(3):
+                if not periodic[k]:
+                    continue
+                if arr[b, k] >= posmax[k]:
+                    arr[b] -= period[k]
+                elif arr[b, k] < posmin[k]:
+                    arr[b] += period[k]
 
 
 def ft_rows(st: FtState, t: float) -> list[dict]:

@@ -49,7 +49,6 @@ UNSUPPORTED_PARAMETERS: dict[tuple[str, int], str] = {
     ("Shifting", 4): "advanced shifting",
     ("SlipMode", 3): "mDBC free-slip",
     ("NoPenetration", 1): "mDBC no-penetration (SlipMode 2-3)",
-    ("RigidAlgorithm", 2): "DEM floating collisions",
     ("RigidAlgorithm", 3): "Chrono floating bodies",
 }
 # commands with an attribute value outside pysphys' set

@@ -38,13 +38,14 @@ OUTPUT_ONLY = {"debugout", "printf", "cellsout", "pointsmkout", "exportvar", "ne
                "dpctessave", "dpctesload", "dpctesreset"}
 
 #: GenCase commands we know but do not implement (refused: they would change the particles)
-UNSUPPORTED = {"statesave", "stateload", "rotateadv", "setmknextfluid", "setmknextbound", "setmknextauto",
+UNSUPPORTED = {"statesave", "stateload", "rotateadv", "setmknextauto",
                "setpattern", "setmkbackvoid", "setmkbackfluid", "setmkbackbound",
                "setmkbackclear", "clipreset", "clipdomain", "clipplane", "clipbox", "setlinebegin", "drawlineto",
                "drawtrianglesstrip", "drawtrianglesfan", "drawtriangles", "drawfigure", "drawellipsoid", "drawwave", "drawfilevtm", "drawfilecsv",
                "drawbathymetry", "setfrdrawmode", "fillfigure", "fillprism", "redrawnear", "redrawnearbox"}
 
-IMPLEMENTED = {"setactive", "setnormalinvert", "setmkfluid", "setmkbound", "setmkvoid", "setdrawmode", "setshapemode", "setboxlimitmode",
+IMPLEMENTED = {"setactive", "setnormalinvert", "setmkfluid", "setmkbound", "setmkvoid", "setmknextfluid", "setmknextbound",
+               "setdrawmode", "setshapemode", "setboxlimitmode",
                "drawbox", "drawline", "drawlines", "drawcylinder", "drawsphere", "drawtriangle", "drawquadri",
                "drawpolygon", "drawbeach", "drawprism", "drawpyramid", "drawextrude", "drawfilestl", "drawfileply", "drawfilevtk", "drawpoint",
                "drawpoints", "fillbox", "fillpoint", "fillvoidpoint", "move", "rotate", "rotateline", "scale",
@@ -319,6 +320,28 @@ class _Runner:
     def c_setmkvoid(self, cmd):
         self.st.code = VOID
 
+    def c_setmknextbound(self, cmd):
+        """``<setmknextbound next="true">``: the current mkbound + 1 (after a fluid or void mk: the next after the
+        highest mkbound drawn); ``next="false"`` changes nothing."""
+        if not cmd.bool("next", True):
+            return
+        cur = self.st.code
+        mk = cur if cur > 0 else max(self.st.mk_bound_used, default=-1) + 1     # bound code = 1 + mkbound
+        if mk > MK_MAX:
+            raise cmd.error(f"<setmknextbound> reaches mkbound {mk}", f"mkbound <= {MK_MAX}")
+        self.st.code = bound_code(mk)
+
+    def c_setmknextfluid(self, cmd):
+        """``<setmknextfluid next="true">``: the current mkfluid + 1 (after a bound or void mk: the next after the
+        highest mkfluid drawn)."""
+        if not cmd.bool("next", True):
+            return
+        cur = self.st.code
+        mk = -cur if cur < 0 else max(self.st.mk_fluid_used, default=-1) + 1   # fluid code = -(1 + mkfluid)
+        if mk > MK_MAX:
+            raise cmd.error(f"<setmknextfluid> reaches mkfluid {mk}", f"mkfluid <= {MK_MAX}")
+        self.st.code = fluid_code(mk)
+
     def c_mksave(self, cmd):
         self.st.saved_codes.append(self.st.code)
 
@@ -498,7 +521,11 @@ class _Runner:
         if len(p) < 2:
             raise cmd.error("<drawbeach> points give no profile in the x-z plane", "at least two distinct (x, z)")
         shape = Beach(p, ylo, yhi, self.lat.dp)
-        n = draw_shape(self.lat, shape, self.st.code, self.st.drawmode, _mask(cmd))
+        # as a masked prism: a masked beach draws its remaining faces only (GenCase's count for DualSPHysics'
+        # 14_DEM bowling alley, mask="1|2|5" in full mode, is its slope and floor: 530 particles)
+        mask = _mask(cmd)
+        mode = "face" if mask and self.st.drawmode in ("full", "solid") else self.st.drawmode
+        n = draw_shape(self.lat, shape, self.st.code, mode, mask)
         ring = np.c_[shape.poly[:, 0], np.full(len(shape.poly), ylo), shape.poly[:, 1]]
         self.record(_line_mesh(np.vstack([ring, ring[:1]])))
         self.done(cmd, n)

@@ -456,7 +456,11 @@ def _dist_to_segments_2d(px, pz, poly: np.ndarray, closed: bool = True) -> np.nd
 
 
 class Beach(Shape):
-    """Extruded x-z profile; parts: 1 floor, 2 profile (slope), 3 start end, 4 final end, 5 front, 6 back."""
+    """Extruded x-z profile, solid down to its lowest point; parts (``mask``): 1 floor, 2 start end (the vertical
+    under the first point), 3 final end (under the last point), 4 profile (the points' polyline), 5 front,
+    6 back. GenCase's numbering is not documented; this one makes every mask of DualSPHysics' examples draw a
+    sensible beach (``1|2|5``: the 14_DEM bowling alley's slope and flat floor; ``1|2|6``: a wave beach's profile
+    and its end; ``1``: the U channel of GenCase's template). Until session 13 the profile was part 2."""
 
     def __init__(self, pts_world: np.ndarray, ylo: float, yhi: float, dp: float):
         p = np.asarray(pts_world, dtype=np.float64)
@@ -470,12 +474,12 @@ class Beach(Shape):
             poly.append((first[0], zmin))
         self.poly = np.array(poly, dtype=np.float64)
         # label of each closed-polygon edge
-        labels = [2] * (len(prof) - 1)
+        labels = [4] * (len(prof) - 1)
         if last[1] != zmin:
-            labels.append(4)
+            labels.append(3)
         labels.append(1)
         if first[1] != zmin:
-            labels.append(3)
+            labels.append(2)
         self.labels = np.array(labels[: len(self.poly)], dtype=np.int8)
         self.ylo, self.yhi = float(ylo), float(yhi)
         self.eps = TOL * dp
@@ -496,6 +500,11 @@ class Beach(Shape):
     def part(self, pts, surf, lat):
         d = _dist_to_segments_2d(pts[:, 0], pts[:, 2], self.poly)
         part = self.labels[np.argmin(d, axis=1)].copy()
+        # a node within dp/2 of the profile is profile (so a flat stretch of profile on the floor, and a shallow
+        # slope next to it, keep every column when the floor is masked)
+        prof = self.labels == 4
+        if prof.any():
+            part[d[:, prof].min(axis=1) <= 0.5 * self.dp + self.eps] = 4
         if not lat.is2d:
             part[pts[:, 1] < self.ylo + self.dp - self.eps] = 5
             part[pts[:, 1] > self.yhi - self.dp + self.eps] = 6

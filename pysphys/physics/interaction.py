@@ -49,7 +49,7 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                        cellbegin, gposmin, gcellsize, gncells, periodic, period,
                        h, kernelsize2, eta2, tkernel, awen, bwen, cubic_a, cubic_odwdp, cs0,
                        massbound, massfluid, visco, viscoboundfactor, tvisco, tdensity, ddt_h, ddt_g, rhop0,
-                       invgamma, tboundary, noslip, tshifting, is2d,
+                       invgamma, tboundary, noslip, contact, tshifting, is2d,
                        ace, arhop, viscdt, shiftg, shiftc, gradvel):
     """The fused interaction over the first n (cell-sorted) particles. See the module docstring.
 
@@ -169,6 +169,8 @@ def _interaction_forces(n, pos, vel, rhop, press, kind, mk, tau,
                         if (not fluid1) and boundp2:
                             # boundaries see the fluid; for contact a floating particle also sees the walls and
                             # the other bodies' particles, a wall particle the floating ones
+                            if not contact:         # RigidAlgorithm 0 or 2: no SPH floating-wall pairs
+                                continue
                             if kind[i] == 2 and kb == 2:
                                 if mk[i] == mk[b]:
                                     continue
@@ -360,7 +362,7 @@ class InteractionOutputs:
 def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkernel, awen, bwen, cubic_a, cubic_odwdp, cs0,
                           massbound, massfluid, visco, viscoboundfactor, tvisco, tdensity, ddt_h, ddt_g, rhop0,
                           gamma, tboundary, tshifting, is2d, periodic=(False, False, False), period=None,
-                          noslip=False):
+                          noslip=False, contact=True):
     """Brute-force reference of :func:`interaction_forces` over all pairs and periodic images.
 
     Returns a dict with ace (n,3), arhop (n,), viscdt (n,), shiftg (n,3), shiftc (n,), gradvel (n,6).
@@ -408,9 +410,11 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
         # boundary rows see the fluid columns; floating rows the walls and wall rows the floating (contact)
         flt = kind == 2
         mkk = np.zeros(n, np.int64) if mk is None else np.asarray(mk)
-        contact = bnd[:, None] & bnd[None, :] & ((flt[:, None] != flt[None, :])
-                                                 | (flt[:, None] & flt[None, :] & (mkk[:, None] != mkk[None, :])))
-        m = inside & (fluid[:, None] | fluid[None, :] | contact)
+        pairs = bnd[:, None] & bnd[None, :] & ((flt[:, None] != flt[None, :])
+                                               | (flt[:, None] & flt[None, :] & (mkk[:, None] != mkk[None, :])))
+        if not contact:
+            pairs[...] = False
+        m = inside & (fluid[:, None] | fluid[None, :] | pairs)
         if not m.any():
             continue
         r = np.sqrt(np.where(m, rr2, h * h))
@@ -483,11 +487,14 @@ def interaction_forces_np(pos, vel, rhop, press, kind, tau, *, mk=None, h, tkern
 
 
 def run_interaction(pos, vel, rhop, kind, tau, n, grid, sc, out: InteractionOutputs, *, tvisco: int, tdensity: int,
-                    tboundary: int = 1, tshifting: int = 0, mk=None, noslip: bool = False) -> None:
+                    tboundary: int = 1, tshifting: int = 0, mk=None, noslip: bool = False,
+                    contact: bool = True) -> None:
     """Pressure (EOS) for ``[:n]`` then the fused pass, results in ``out`` (``JSphCpu::Interaction_Forces``).
 
     pos, vel, rhop, kind, tau: particle arrays (cell-sorted, valid for ``grid``); sc: :class:`SimConstants`;
     mk: the particles' mk (needed only to tell two floating bodies apart; None = zeros).
+    contact: the floating–wall and floating–floating pair terms (RigidAlgorithm 1); False with RigidAlgorithm 0
+    (collision-free) and 2 (DEM), as DualSPHysics' FTMODE_Ext.
     noslip: mDBC SlipMode 2 — the fixed boundary particles carry the no-slip ghost velocity
     (:func:`pysphys.boundaries.mdbc.mdbc_noslip_velocity`); it enters the viscous terms (laminar, SPS, artificial,
     the time-step bound) and the continuity term sees those walls at rest (velocity 0).
@@ -508,6 +515,7 @@ def run_interaction(pos, vel, rhop, kind, tau, n, grid, sc, out: InteractionOutp
                        grid.cellbegin, grid.posmin, grid.cellsize, grid.ncells, grid.periodic, grid.period,
                        sc.h, sc.kernelsize2, sc.eta2, sc.kernel, sc.awen, sc.bwen, sc.cubic_a1, sc.cubic_d1,
                        sc.cs0, sc.massbound, sc.massfluid, sc.visco, sc.viscoboundfactor, tvisco, tdensity,
-                       sc.ddt_h, sc.ddt_g, sc.rhop0, 1.0 / sc.gamma, tboundary, bool(noslip), tshifting, sc.dim == 2,
+                       sc.ddt_h, sc.ddt_g, sc.rhop0, 1.0 / sc.gamma, tboundary, bool(noslip), bool(contact), tshifting,
+                       sc.dim == 2,
                        out.ace, out.arhop, out.viscdt, out.shiftg, out.shiftc, out.gradvel)
     numba.set_parallel_chunksize(old_chunk)

@@ -268,8 +268,21 @@ def test_drawbeach_profile_and_mask():
     assert counts(lat) == {bound_code(0): n}
     lat = lat2()
     run(lat, [N("drawbeach", pts, mask="1")])
-    # the floor row z=0 goes, except its two end nodes, which belong to the slope and the end wall
-    assert counts(lat) == {bound_code(0): n - 19}
+    # a masked beach draws its remaining faces only (as GenCase does: DualSPHysics' 14_DEM bowling alley): the
+    # profile (slope and flat top) and the final end (parts 4 and 3), not the floor (1) nor the inside
+    p = positions(lat, bound_code(0))
+    x, z = p[:, 0], p[:, 2]
+    on_profile = np.isclose(z, np.minimum(0.5 * x, 0.5), atol=0.051)
+    on_end = np.isclose(x, 2.0)
+    assert np.all(on_profile | on_end)
+    assert not np.any((z < 1e-9) & (x > 0.15) & (x < 1.95))          # no floor (beyond the slope's foot)
+    assert set(np.round(x[on_profile] / 0.1).astype(int)) == set(range(21))   # a node in every column
+    assert len(p) < n / 2
+    # the mask numbering: 4 the profile, 3 the final end; masking the profile leaves the end wall and the floor
+    lat = lat2()
+    run(lat, [N("drawbeach", pts, mask="4")])
+    p = positions(lat, bound_code(0))
+    assert np.all((p[:, 2] < 1e-9) | np.isclose(p[:, 0], 2.0))
 
 
 def test_transformations():
@@ -465,3 +478,19 @@ def test_drawextrude_open_closed_layers():
     lat = lat3()
     run(lat, [N("drawextrude", T, closed="true")])
     assert counts(lat) == {bound_code(0): 66 * 6}          # i + k <= 10, 6 rows in y
+
+
+def test_setmknextbound_and_setmknextfluid():
+    """<setmknextbound next="true">: the current mkbound + 1 (DualSPHysics' bowling example numbers its blocks
+    so); after a fluid mk, the next after the highest mkbound drawn; <setmknextfluid> alike; next="false"
+    changes nothing."""
+    lat = lat2()
+    sz = (0.2, 0, 0.2)
+    run(lat, [N("setmkbound", mk=3), box("solid", (0, 0, 0), sz), N("setmknextbound", next="true"),
+              box("solid", (0.5, 0, 0), sz), N("setmkfluid", mk=2), box("solid", (0, 0, 0.5), sz),
+              N("setmknextbound", next="true"), box("solid", (1.0, 0, 0), sz),
+              N("setmknextfluid", next="true"), box("solid", (0.5, 0, 0.5), sz),
+              N("setmknextfluid", next="false"), box("solid", (1.0, 0, 0.5), sz)])
+    c = counts(lat)
+    assert set(c) == {bound_code(3), bound_code(4), bound_code(5), fluid_code(2), fluid_code(3)}
+    assert c[bound_code(5)] == c[bound_code(3)] and c[fluid_code(3)] == 2 * c[fluid_code(2)]
