@@ -180,9 +180,10 @@
                         <point x="3.4" y="0" z="2.2" />
                         <point x="3.2" y="0.4" z="2.2" />
                     </drawpyramid>
-                    <!-- drawbeach: a profile of points extruded across y, solid down to its lowest point; mask
-                         lists faces not drawn (1 floor, 2 start end, 3 final end, 4 profile, 5 front, 6 back), and
-                         a masked beach draws its remaining faces only (here the profile and the final end) -->
+                    <!-- drawbeach: a profile of points extruded across y, solid down to its lowest point. With
+                         mask= (faces not drawn) it is the points' polygon closed straight back to the first point
+                         and only its remaining faces are drawn: 1 front, 2 back, 2+i the side from point i to
+                         i+1, the last the closing side (here 6: the profile's three sides stay) -->
                     <drawbeach mask="1 | 2 | 6">
                         <point x="0" y="2.9" z="0" />
                         <point x="1" y="2.9" z="0" />

@@ -520,12 +520,15 @@ class _Runner:
             ylo, yhi = float(self.lat.pointmin[1]), float(self.lat.pointmax[1])
         if len(p) < 2:
             raise cmd.error("<drawbeach> points give no profile in the x-z plane", "at least two distinct (x, z)")
-        shape = Beach(p, ylo, yhi, self.lat.dp)
-        # as a masked prism: a masked beach draws its remaining faces only (GenCase's count for DualSPHysics'
-        # 14_DEM bowling alley, mask="1|2|5" in full mode, is its slope and floor: 530 particles)
         mask = _mask(cmd)
-        mode = "face" if mask and self.st.drawmode in ("full", "solid") else self.st.drawmode
-        n = draw_shape(self.lat, shape, self.st.code, mode, mask)
+        shape = Beach(p, ylo, yhi, self.lat.dp, direct=bool(mask))
+        # as a masked prism: a masked beach draws its remaining faces only (GenCase's count for DualSPHysics'
+        # 14_DEM bowling alley, mask="1|2|5" in full mode, is its slope and floor: 530 particles; CasePeriodicity
+        # fills the inside of its masked beaches with fillvoidpoint)
+        if mask:
+            n = draw_shape(self.lat, shape, self.st.code, selector=lambda q: shape.faces_within(q, mask, self.lat.is2d))
+        else:
+            n = draw_shape(self.lat, shape, self.st.code, self.st.drawmode)
         ring = np.c_[shape.poly[:, 0], np.full(len(shape.poly), ylo), shape.poly[:, 1]]
         self.record(_line_mesh(np.vstack([ring, ring[:1]])))
         self.done(cmd, n)

@@ -456,31 +456,36 @@ def _dist_to_segments_2d(px, pz, poly: np.ndarray, closed: bool = True) -> np.nd
 
 
 class Beach(Shape):
-    """Extruded x-z profile, solid down to its lowest point; parts (``mask``): 1 floor, 2 start end (the vertical
-    under the first point), 3 final end (under the last point), 4 profile (the points' polyline), 5 front,
-    6 back. GenCase's numbering is not documented; this one makes every mask of DualSPHysics' examples draw a
-    sensible beach (``1|2|5``: the 14_DEM bowling alley's slope and flat floor; ``1|2|6``: a wave beach's profile
-    and its end; ``1``: the U channel of GenCase's template). Until session 13 the profile was part 2."""
+    """Extruded x-z profile, solid down to its lowest point (unmasked ``<drawbeach>``).
 
-    def __init__(self, pts_world: np.ndarray, ylo: float, yhi: float, dp: float):
+    With ``direct`` (a masked ``<drawbeach>``) the polygon is the points in order, closed straight from the last
+    back to the first, as GenCase's masked beaches are drawn (their faces only, see ``commands``): parts 1 the
+    front (lowest y) and 2 the back (highest y) faces, 2 + i the side from point i to point i + 1 (i = 1..n, the
+    last one the closing side). That numbering is the one every mask in DualSPHysics' files needs: ``1|2|5`` on
+    the 14_DEM bowling alley's three points (slope and floor, not the closing diagonal), ``1|2|6`` on four-point
+    wave beaches, ``1|2`` on CasePeriodicity's closed wall outlines (filled by ``fillvoidpoint`` afterwards)."""
+
+    def __init__(self, pts_world: np.ndarray, ylo: float, yhi: float, dp: float, direct: bool = False):
         p = np.asarray(pts_world, dtype=np.float64)
         zmin = float(p[:, 2].min())
         prof = [(x, z) for x, z in p[:, [0, 2]]]
-        first, last = prof[0], prof[-1]
-        poly = list(prof)
-        if last[1] != zmin:
-            poly.append((last[0], zmin))
-        if first[1] != zmin:
-            poly.append((first[0], zmin))
-        self.poly = np.array(poly, dtype=np.float64)
-        # label of each closed-polygon edge
-        labels = [4] * (len(prof) - 1)
-        if last[1] != zmin:
-            labels.append(3)
-        labels.append(1)
-        if first[1] != zmin:
-            labels.append(2)
-        self.labels = np.array(labels[: len(self.poly)], dtype=np.int8)
+        if direct:
+            self.poly = np.array(prof, dtype=np.float64)
+            self.labels = (3 + np.arange(len(prof))).astype(np.int16)
+        else:
+            first, last = prof[0], prof[-1]
+            poly = list(prof)
+            labels = [4] * (len(prof) - 1)
+            if last[1] != zmin:
+                poly.append((last[0], zmin))
+                labels.append(3)
+            labels.append(1)
+            if first[1] != zmin:
+                poly.append((first[0], zmin))
+                labels.append(2)
+            self.poly = np.array(poly, dtype=np.float64)
+            self.labels = np.array(labels[: len(self.poly)], dtype=np.int16)
+        self.direct = direct
         self.ylo, self.yhi = float(ylo), float(yhi)
         self.eps = TOL * dp
         self.dp = dp
@@ -497,17 +502,32 @@ class Beach(Shape):
         yok = (pts[:, 1] >= self.ylo - self.eps) & (pts[:, 1] <= self.yhi + self.eps)
         return (inside | near) & yok
 
+    def faces_within(self, pts, mask: frozenset, is2d: bool) -> np.ndarray:
+        """Nodes within dp/2 of a face not in ``mask`` (a masked beach's faces only, as a lattice rasterises a
+        surface): the sides by their distance in x-z, the front/back faces (3-D) inside the polygon within dp/2
+        of their y."""
+        half = 0.5 * self.dp + self.eps
+        px, pz = pts[:, 0], pts[:, 2]
+        keep = ~np.isin(self.labels, list(mask))
+        sel = np.zeros(len(pts), dtype=bool)
+        if keep.any():
+            d = _dist_to_segments_2d(px, pz, self.poly)
+            sel = d[:, keep].min(axis=1) <= half
+        sel &= (pts[:, 1] >= self.ylo - self.eps) & (pts[:, 1] <= self.yhi + self.eps)
+        if not is2d:
+            inside = _point_in_polygon_2d(px, pz, self.poly)
+            for face, y in ((1, self.ylo), (2, self.yhi)):
+                if face not in mask:
+                    sel |= inside & (np.abs(pts[:, 1] - y) <= half)
+        return sel
+
     def part(self, pts, surf, lat):
         d = _dist_to_segments_2d(pts[:, 0], pts[:, 2], self.poly)
         part = self.labels[np.argmin(d, axis=1)].copy()
-        # a node within dp/2 of the profile is profile (so a flat stretch of profile on the floor, and a shallow
-        # slope next to it, keep every column when the floor is masked)
-        prof = self.labels == 4
-        if prof.any():
-            part[d[:, prof].min(axis=1) <= 0.5 * self.dp + self.eps] = 4
         if not lat.is2d:
-            part[pts[:, 1] < self.ylo + self.dp - self.eps] = 5
-            part[pts[:, 1] > self.yhi - self.dp + self.eps] = 6
+            front, back = (1, 2) if self.direct else (5, 6)
+            part[pts[:, 1] < self.ylo + self.dp - self.eps] = front
+            part[pts[:, 1] > self.yhi - self.dp + self.eps] = back
         return part
 
 

@@ -266,23 +266,21 @@ def test_drawbeach_profile_and_mask():
     # columns x=0.1 i: z from 0 to 0.5 x (i <= 10) or 0.5
     n = sum(i // 2 + 1 for i in range(11)) + 10 * 6
     assert counts(lat) == {bound_code(0): n}
+    # a masked beach is the points' polygon closed straight back to the first point, drawn as faces only: with
+    # mask="5" (its closing side, from (2, 0.5) to (0, 0)) the slope and the flat top
     lat = lat2()
-    run(lat, [N("drawbeach", pts, mask="1")])
-    # a masked beach draws its remaining faces only (as GenCase does: DualSPHysics' 14_DEM bowling alley): the
-    # profile (slope and flat top) and the final end (parts 4 and 3), not the floor (1) nor the inside
+    run(lat, [N("drawbeach", pts, mask="5")])
     p = positions(lat, bound_code(0))
     x, z = p[:, 0], p[:, 2]
-    on_profile = np.isclose(z, np.minimum(0.5 * x, 0.5), atol=0.051)
-    on_end = np.isclose(x, 2.0)
-    assert np.all(on_profile | on_end)
-    assert not np.any((z < 1e-9) & (x > 0.15) & (x < 1.95))          # no floor (beyond the slope's foot)
-    assert set(np.round(x[on_profile] / 0.1).astype(int)) == set(range(21))   # a node in every column
+    assert np.all(np.isclose(z, np.minimum(0.5 * x, 0.5), atol=0.051))
+    assert set(np.round(x / 0.1).astype(int)) == set(range(21))          # a node in every column
     assert len(p) < n / 2
-    # the mask numbering: 4 the profile, 3 the final end; masking the profile leaves the end wall and the floor
+    # mask="1" (the front face, nothing in 2-D): the closing side too, an outline around the sliver
     lat = lat2()
-    run(lat, [N("drawbeach", pts, mask="4")])
-    p = positions(lat, bound_code(0))
-    assert np.all((p[:, 2] < 1e-9) | np.isclose(p[:, 0], 2.0))
+    run(lat, [N("drawbeach", pts, mask="1")])
+    q = positions(lat, bound_code(0))
+    assert len(q) > len(p) and np.any(np.isclose(q[:, 2], 0.25 * q[:, 0], atol=0.051) & (q[:, 0] > 0.3)
+                                      & (q[:, 0] < 1.7) & (q[:, 2] < 0.5 * q[:, 0] - 0.06))
 
 
 def test_transformations():

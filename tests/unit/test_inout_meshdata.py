@@ -289,3 +289,72 @@ def test_xml_forms_and_refusals(tmp_path):
         p.write_text(CHANNEL.replace("MESHDATA", bad).replace("ZSURF", ZSURF_FIXED))
         with pytest.raises(CaseError, match=match):
             load_case(str(p))
+
+
+CHANNEL3D = """<?xml version="1.0" encoding="UTF-8" ?>
+<case>
+  <casedef>
+    <constantsdef>
+      <gravity x="0" y="0" z="-9.81" /><rhop0 value="1000" /><hswl value="0.3" auto="false" /><gamma value="7" />
+      <speedsystem value="0" auto="true" /><coefsound value="20" /><speedsound value="0" auto="true" />
+      <coefh value="1.0" /><cflnumber value="0.2" />
+    </constantsdef>
+    <mkconfig boundcount="240" fluidcount="9" />
+    <geometry>
+      <definition dp="0.05"><pointmin x="-0.5" y="-0.5" z="-0.5" /><pointmax x="1" y="1" z="1" /></definition>
+      <commands>
+        <mainlist>
+          <setmkfluid mk="0" />
+          <drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0" /><size x="0.6" y="0.3" z="0.3" /></drawbox>
+          <setmkfluid mk="1" />
+          <drawbox><boxfill>left</boxfill><point x="0" y="0" z="0" /><size x="0.6" y="0.3" z="0.3" /></drawbox>
+          <setmkbound mk="0" />
+          <drawbox><boxfill>solid</boxfill><point x="-0.4" y="-0.15" z="-0.15" /><size x="1.2" y="0.6" z="0.1" /></drawbox>
+        </mainlist>
+      </commands>
+    </geometry>
+  </casedef>
+  <execution>
+    <special>
+      <inout>
+        <inoutzone>
+          <refilling value="0" /><inputtreatment value="2" /><layers value="3" />
+          <zone3d><particles mkfluid="1" direction="right" /></zone3d>
+          <imposevelocity mode="0"><velocity v="0.1" /></imposevelocity>
+          <imposerhop mode="0" />
+          <imposezsurf mode="1"><meshdata file="level.csv"><setpos x="0" y="0" z="0" /></meshdata></imposezsurf>
+        </inoutzone>
+      </inout>
+    </special>
+    <parameters>
+      <parameter key="Visco" value="0.05" /><parameter key="TimeMax" value="0.004" />
+      <parameter key="TimeOut" value="0.002" />
+    </parameters>
+  </execution>
+</case>
+"""
+
+
+def test_3d_level_varies_across_the_zone(tmp_path):
+    """3-D, a level mesh along y (2 nodes: 0.1 m at y = 0, 0.25 m at y = 0.3) in two times (the second 0.05 m
+    higher at 1 s): the zone's level is a line of points dp apart across its width, each the mesh's value there,
+    linear in time (JSphInOutZsurf's non-uniform case); kept in the State."""
+    from pysphys.gencase import run_gencase
+    from pysphys.simulation import run_case
+    src, out = tmp_path / "src", tmp_path / "out"
+    src.mkdir()
+    (src / "Case_Def.xml").write_text(CHANNEL3D)
+    _write(src / "level.csv", "Zsurf", "float", True, (2, 1, 1), (0, 0, 0), ((0, 0.3, 0), (0, 0, 0), (0, 0, 0)),
+           [(0.0, [0.1, 0.25]), (1.0, [0.15, 0.30])])
+    run_gencase(str(src / "Case_Def.xml"), str(out / "Case"))
+    s = run_case(str(out / "Case"), str(out), threads=1)
+    assert s.stopped == "tmax"
+    d = np.load(sorted((out / "data").glob("State_*.npz"))[-1])
+    c0, c1 = int(d["inout_col_ptr"][0]), int(d["inout_col_ptr"][1])
+    xy, zs = d["inout_col_xy"][c0:c1], d["inout_col_zsurf"][c0:c1]
+    assert c1 - c0 == 7                                    # y = 0 .. 0.3 every dp
+    t = float(d["inout_time"])
+    np.testing.assert_allclose(xy[:, 1], np.arange(7) * 0.05, atol=1e-9)
+    np.testing.assert_allclose(zs, 0.1 + 0.5 * xy[:, 1] + 0.05 * t, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(d["inout_zmesh0_vals"], [[0.1 + 0.5 * y for y in xy[:, 1]],
+                                                        [0.15 + 0.5 * y for y in xy[:, 1]]], atol=1e-12)

@@ -232,6 +232,12 @@ def inout_setup(cfg: InOutConfig, parts: Particles, sc, *, is2d: bool, domain_mi
             col_n.append(len(xy))
             lev.append(zl)
             lev_n.append(len(zl))
+        elif k in st.zmeshes:             # a 3-D level from mesh data varying across the zone: the line's points
+            lt, lxy, lv = st.zmeshes[k]
+            col_xy.append(lxy)
+            col_z.append(meshdata.line_levels(lt, lv, time0))
+            col_n.append(len(lxy))
+            lev_n.append(0)
         else:
             col_xy.append(pk[:, :2].mean(axis=0)[None, :])
             col_z.append(np.array([z0]))
@@ -471,9 +477,13 @@ def inout_compute_step(state: InOutState, parts: Particles, sc, t: float, dt: fl
     nfl = int(cl.count_fluid_buffer(parts.kind, parts.izone, n, nz, nbuf))
     st.lost_fluid_other += max(0, st.nfluid_now - nfl)
     st.cnt_lost_other += np.maximum(0, st.nbuffer_now - nbuf)
-    # 4.1 zsurf tables
+    # 4.1 zsurf tables (a level from mesh data varying across the zone: each of its line's points)
     for k in np.flatnonzero(st.zone_zsurfmode == 1):
-        st.col_zsurf[st.col_ptr[k]] = _zsurf_initial(st, k, tn)
+        if int(k) in st.zmeshes:
+            lt, _, lv = st.zmeshes[int(k)]
+            st.col_zsurf[st.col_ptr[k]:st.col_ptr[k + 1]] = meshdata.line_levels(lt, lv, tn)
+        else:
+            st.col_zsurf[st.col_ptr[k]] = _zsurf_initial(st, k, tn)
     # 4.2-4.3 fates
     status = np.zeros(n, np.int8)
     zone = np.zeros(n, np.int8)
@@ -795,7 +805,8 @@ def _velocity_mesh(k: int, cfg, direction, file):
 
 def _zsurf_from_mesh(k: int, z, pts, st, file):
     """(times, levels) of zone k's ``<imposezsurf mode="1"><meshdata>``: the mesh's level at the zone's centre
-    (2-D, or a mesh of one (axis 1, axis 2) column; JSphInOutZsurf's uniform case)."""
+    (2-D, or a mesh of one (axis 1, axis 2) column; JSphInOutZsurf's uniform case); in 3-D with several columns
+    the level across the zone (``st.zmeshes[k]``, the table then holds the line's mean level)."""
     cfg = z.zsurf.meshdata
     try:
         md = meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
@@ -804,11 +815,29 @@ def _zsurf_from_mesh(k: int, z, pts, st, file):
     if md.ncomp != 1:
         raise CaseError(f"inlet/outlet zone {k}: the level's mesh data holds 3 components", cfg.file, None,
                         "a float array (one level per node)")
-    if not st.is2d and int(md.npt[0] * md.npt[1]) > 1:
-        raise CaseError(f"inlet/outlet zone {k}: a 3-D level varying across the zone from mesh data is not "
-                        "supported by pysphys", file, cfg.line,
-                        "a mesh of a single column (Npt1 = Npt2 = 1), a 2-D case, or <zsurftimes>")
     md.ptref = md.ptref + np.asarray(cfg.setpos, float)
+    if not st.is2d and int(md.npt[0] * md.npt[1]) > 1:
+        # JSphInOutZsurf's non-uniform case: a line of points dp apart across the zone's width at its lowest z,
+        # each particle taking the level of the nearest point (the zone's columns)
+        d = st.zone_dir[k]
+        if abs(d[2]) > 1e-4:
+            raise CaseError(f"inlet/outlet zone {k}: a level varying across the zone needs a horizontal direction",
+                            file, cfg.line, "a zone direction with n_z = 0")
+        if md.loop is not None:
+            raise CaseError(f"inlet/outlet zone {k}: <timeloop> is not supported for a level varying across the "
+                            "zone (DualSPHysics' rule)", file, cfg.line, "no <timeloop>")
+        w = np.array([-d[1], d[0]]) / np.hypot(d[0], d[1])
+        base = pts[:, :2].mean(axis=0)
+        sp = (pts[:, :2] - base) @ w
+        nline = int(round((sp.max() - sp.min()) / st.dp)) + 1
+        s_line = sp.min() + st.dp * np.arange(nline)
+        lxy = base[None, :] + s_line[:, None] * w[None, :]
+        p3 = np.c_[lxy, np.full(nline, pts[:, 2].min())]
+        vals = np.array([meshdata.mesh_value(meshdata.MeshTData(md.times[j:j + 1], md.ptref, md.vecs, md.npt,
+                                                                md.data[j:j + 1], md.data12, md.name), 0.0, p3)[:, 0]
+                         for j in range(len(md.times))])
+        st.zmeshes[k] = (md.times - float(cfg.initialtime), lxy, vals)
+        return st.zmeshes[k][0], vals.mean(axis=1)
     centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     times, values = meshdata.zsurf_table(md, centre, cfg.initialtime)
     if md.loop is not None:

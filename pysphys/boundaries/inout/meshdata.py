@@ -22,7 +22,9 @@ difference pysphys does not copy). Every buffer particle gets the value at its p
 
 Level (JSphInOutZsurf, mode 1 with meshdata): in 2-D, or with a single-column mesh, the level of the zone is
 the mesh value at the zone's centre at every data time (times − initialtime), then a time table as
-``<zsurftimes>``. The 3-D case of a level varying across the zone width is refused with a one-line error.
+``<zsurftimes>``. In 3-D with a mesh of several (axis 1, axis 2) columns the level varies across the zone's
+width: a line of points dp apart across it at its lowest z (horizontal directions only, no timeloop), the mesh's
+value at each point and data time, linear in time; each particle takes the level of the nearest point.
 """
 
 from __future__ import annotations
@@ -281,6 +283,13 @@ def mesh_velocity(md: MeshTData, t: float, pos: np.ndarray, direction: np.ndarra
         return v
     d = np.asarray(direction, float)
     return v[:, :1] * (d / np.linalg.norm(d))[None, :]
+
+
+def line_levels(times: np.ndarray, vals: np.ndarray, t: float) -> np.ndarray:
+    """The levels (nline,) of a zone's line at time t from their values (nt, nline) at ``times``: linear in
+    time, the end rows held (JSphInOutZsurf::InterpolateZsurfTime)."""
+    k0, k1, f = time_weights(np.asarray(times), t)
+    return (1.0 - f) * vals[k0] + f * vals[k1]
 
 
 def zsurf_table(md: MeshTData, centre, initialtime: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

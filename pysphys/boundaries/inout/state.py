@@ -27,6 +27,8 @@ gridK_times          (nt,)        mode-3 velocity grid of zone K (``grids``): re
 gridK_xs, gridK_zs   (nx,),(nz,)  its node coordinates, gridposzero included [m]
 gridK_vel            (nt,nx,nz,2) (vx, vz) [m/s] at node (cx, cz)
 gridK_layout         () int64     0 pysphys layout (clamped edges), 1 DualSPHysics layout (its edge rule)
+meshK_*              mode-3 velocity of zone K from mesh data (``meshes``, ``meshdata.to_arrays``) + meshK_t0
+zmeshK_times/xy/vals (nt,),(nl,2),(nt,nl)  a 3-D level of zone K from mesh data across the zone (``zmeshes``)
 cnt_*                (nz,) int64  cumulative particle counters (see :func:`inout_report`)
 ===================  ===========  ==============================================================================
 """
@@ -57,13 +59,15 @@ class InOutState:
         self.grids: dict[int, tuple] = {}
         #: zone -> (MeshTData, initialtime) of a mode-3 velocity from mesh data (``meshdata``, MESH-IN)
         self.meshes: dict[int, tuple] = {}
+        #: zone -> (times (nt,), line xy (nl, 2), levels (nt, nl)) of a 3-D level from mesh data across the zone
+        self.zmeshes: dict[int, tuple] = {}
 
     # -- serialisation ---------------------------------------------------------------------------------
     def to_dict(self) -> dict[str, np.ndarray]:
         """Plain arrays (0-d for scalars), np.savez-able; keys are the attribute names (+ ``gridK_*``)."""
         out: dict[str, np.ndarray] = {}
         for name, value in self.__dict__.items():
-            if name in ("grids", "meshes"):
+            if name in ("grids", "meshes", "zmeshes"):
                 continue
             if name in SCALARS:
                 out[name] = np.asarray(value)
@@ -81,6 +85,9 @@ class InOutState:
         for k, (md, t0) in self.meshes.items():
             out.update(to_arrays(md, f"mesh{k}"))
             out[f"mesh{k}_t0"] = np.asarray(float(t0))
+        out["zmesh_zones"] = np.array(sorted(self.zmeshes), dtype=np.int64)
+        for k, (t, xy, v) in self.zmeshes.items():
+            out[f"zmesh{k}_times"], out[f"zmesh{k}_xy"], out[f"zmesh{k}_vals"] = t.copy(), xy.copy(), v.copy()
         return out
 
     @classmethod
@@ -92,6 +99,8 @@ class InOutState:
             if name.startswith("grid") and (name == "grid_zones" or "_" in name and name[4:].split("_")[0].isdigit()):
                 continue
             if name.startswith("mesh") and (name == "mesh_zones" or "_" in name and name[4:].split("_")[0].isdigit()):
+                continue
+            if name.startswith("zmesh") and (name == "zmesh_zones" or "_" in name and name[5:].split("_")[0].isdigit()):
                 continue
             v = np.asarray(d[name])
             if name in SCALARS:
@@ -109,6 +118,9 @@ class InOutState:
             from .meshdata import from_arrays
             for k in np.asarray(d["mesh_zones"]).tolist():
                 st.meshes[int(k)] = (from_arrays(d, f"mesh{k}"), float(np.asarray(d[f"mesh{k}_t0"]).item()))
+        if "zmesh_zones" in keys:
+            for k in np.asarray(d["zmesh_zones"]).tolist():
+                st.zmeshes[int(k)] = tuple(np.asarray(d[f"zmesh{k}_{s}"], float).copy() for s in ("times", "xy", "vals"))
         return st
 
     # -- helpers -------------------------------------------------------------------------------------------
