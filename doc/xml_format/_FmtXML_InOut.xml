@@ -424,8 +424,9 @@
                      line 2 labels; then time;values rows, c1 fastest. Multilinear in space, clamped to the
                      mesh; linear in time, the end rows held. The binary .mbi4 form is refused (write CSV).
                      A level from mesh data: <imposezsurf mode="1"><meshdata file=...> with initialtime and
-                     setpos (2-D, or a single-column mesh: the value at the zone's centre; the 3-D level
-                     varying across the zone and timeloop are refused).
+                     setpos (2-D, or a single-column mesh: the value at the zone's centre; in 3-D a line of
+                     points dp apart across the zone's width, the nearest point's level for each particle,
+                     horizontal directions only; timeloop on a level is refused).
                      Not supported by pysphys, refused with its line: <awas> (active wave absorption of a
                      wave-making zone). -->
                 <inoutzone>
