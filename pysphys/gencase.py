@@ -695,7 +695,7 @@ def _write_outputs(res: GenCaseResult, out_base: str, def_path: str | None, elap
 
 #: Elements of ``<execution>``/``<motion>`` whose ``file``/``name`` attribute is a data file the solver reads.
 _DATA_FILE_TAGS = {"velocityfile", "velocityfile2", "velocityfile3", "zsurffile", "gridveldata", "meshdata",
-                   "propertyfile", "file"}
+                   "propertyfile", "linearvel", "angularvel", "linearforce", "angularforce", "acctimes", "file"}
 
 
 def copy_data_files(def_path: str, out_dir: str) -> dict:
@@ -753,8 +753,13 @@ def run_gencase(def_path: str, out_base: str, dp: float | None = None) -> GenCas
     b = res.blocks
     if case.properties is not None or case.floatings is not None:
         # GenCase checks the <properties> links: every property named must exist (JCaseProperties::CheckLinks)
-        from .case.properties import linked_properties
+        from .case.properties import dem_materials, linked_properties
         linked_properties(case.properties, case.floatings, case.directory, b.mkboundfirst, b.mkfluidfirst)
+        ex = case.execution
+        if ex.parameters.RigidAlgorithm == 2 and any(k.kind == "floating" for k in b.blocks):
+            # the DEM needs every boundary mk's material: say so now rather than at the solver's start
+            dem_materials(case.properties, case.floatings, case.directory, b, case.path,
+                          (ex.parameters.lines or {}).get("RigidAlgorithm"))
     notice(f"{res.case.name}: np={b.np} (boundary {b.nb}, fluid {b.np - b.nb}), dp={res.dp:g}, "
            f"h={res.constants.run.h:g}")
     write_outputs(res, out_base, def_path, time.perf_counter() - t0)

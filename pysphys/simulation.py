@@ -740,7 +740,7 @@ class Simulation:
             if self.is2d:
                 ain[:, 1] = 0.0
             fa, ta = _ft.ft_sums(fidx, p.idp, ain, st.body, st.idp0, st.dist0, st.rot, 1.0, st.nbody)
-            massp = st.mass / np.array([max(b.count, 1) for b in st.bodies], float)
+            massp = np.array([b.masspart for b in st.bodies], float)      # the DEM's particle mass too
             force = force + fa * massp[:, None]
             torque = torque + ta * massp[:, None]
             self.work.ace[fidx] += ain
@@ -1303,7 +1303,8 @@ class Simulation:
         n = p.n
         d = {f"p_{name}": getattr(p, name)[:n].copy() for name in p.fields}
         scalars = {"t": self.t, "nstep": self.nstep, "verlet_step": self.verlet_step, "dt_sym": self.dt_sym,
-                   "last_dt": self.last_dt, "ipart": self.ipart, "dtmodif": self.stepper.dtmodif,
+                   "last_dt": self.last_dt, "demdtforce": self.demdtforce, "ipart": self.ipart,
+                   "dtmodif": self.stepper.dtmodif,
                    "nout": self.nout, "part_rows": self.part_rows, "np_initial": self.np_initial,
                    "nfluid_initial": self.nfluid_initial, "part_steps0": self.part_steps0,
                    "timings": self.timings, "ft_rows": self.ft_rows,
@@ -1438,6 +1439,8 @@ class Simulation:
         self.verlet_step = int(sc["verlet_step"])
         self.dt_sym = float(sc["dt_sym"])
         self.last_dt = float(sc["last_dt"])
+        # DualSPHysics keeps DemDtForce for a restart (the Verlet contact uses the previous step's dt)
+        self.demdtforce = float(sc.get("demdtforce", self.last_dt or self.demdtforce))
         self.ipart = int(sc["ipart"])
         self.stepper.dtmodif = int(sc["dtmodif"])
         self.nout = {k: int(v) for k, v in sc["nout"].items()}
@@ -1812,7 +1815,8 @@ def run_case(casebase: str, out_dir: str, **options) -> RunSummary:
     dem = None
     if floatings and ex.parameters.RigidAlgorithm == 2:
         from .case.properties import dem_materials
-        dem = dem_materials(case.properties, case.floatings, case.directory, ex.particles, xml)
+        dem = dem_materials(case.properties, case.floatings, case.directory, ex.particles, xml,
+                            (ex.parameters.lines or {}).get("RigidAlgorithm"))
     sim = Simulation(parts, ex.constants, ex.parameters, out_dir, casename=case.name, domain=ex.simulationdomain,
                      blocks=ex.particles, motion=ex.motion, inout=ex.special.inout, initialize=ex.special.initialize,
                      case_dir=case.directory, case_file=xml, options=opt, boundcorr=boundcorr, floatings=floatings,

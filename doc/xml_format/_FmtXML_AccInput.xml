@@ -22,14 +22,15 @@
     row and after the last one they are the first/last row's.
 
   What each particle of the mks gets, at the step's start time t (before the time step is chosen):
-      a += a_lin + dw/dt x r + w x (w x r) + 2 w x (v - v_lin) ,   r = x - acccentre
-  with a_lin and dw/dt from the table, and w and v_lin integrated from it row by row (0 at the first row,
-  then w_k = w_k-1 + (dw/dt)_k (t_k - t_k-1), DualSPHysics' rule), interpolated like the table. The terms
-  with w are added whenever w or dw/dt is not zero (DualSPHysics adds them only while dw/dt is not zero, and
-  subtracts v_lin in only one product of each Coriolis component: pysphys deviates on both, see the
-  module's docstring; cases with linear accelerations only are the same).
-  For a floating body each of its particles gets the body's mass / particle count times that acceleration, so
-  a body far from the fluid accelerates by a_lin exactly.
+      a += a_lin + dw/dt x r + w x (w x r) + C ,   r = x - acccentre
+      C = 2 (w_y v_z - w_z (v_y - vl_y),  w_z v_x - w_x (v_z - vl_z),  w_x v_y - w_y (v_x - vl_x))
+  with a_lin and dw/dt from the table, and w and the frame velocity vl integrated from it row by row (0 at the
+  first row, then w_k = w_k-1 + (dw/dt)_k (t_k - t_k-1)), interpolated like the table. All exactly as
+  DualSPHysics' JDsAccInput computes them, including where that departs from a rigid rotating frame: the
+  w terms only while dw/dt is not zero (none at a constant w), w x (w x r) pointing inwards, and vl taken off
+  in one product of each Coriolis component.
+  For a floating body each of its particles gets its mass (masspart) times that acceleration, so a body far
+  from the fluid accelerates by a_lin exactly.
 
   The 2018 form is read too (with a notice): <accinput><mkfluid value="0"/> ... <datafile value="f.csv"/>.
   pysphys' Run.out names the inputs (AccInputs).

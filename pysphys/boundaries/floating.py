@@ -98,8 +98,9 @@ _FT_TABLES = {"linearvel": ("vel", True), "angularvel": ("vel", True), "linearfo
 
 def _ft_table(node, tag: str, case_dir: str | None):
     """``<linearvel|angularvel><vel time x y z/>`` or ``<linearforce|angularforce><force .../>`` of a
-    ``<floating>`` (or the table in ``file=``, rows time;x;y;z): (times, rows) with NaN for ``none`` (velocities
-    only; a missing value is 0), at least one row, times not decreasing."""
+    ``<floating>`` (or the table in ``file=``, rows time;x;y;z, at least two as JLinearValue::LoadFile): (times,
+    rows) with NaN for ``none`` — velocities only, where a missing component is ``none`` too (JLinearValue's
+    special values); a force's missing component is 0 —, finite numbers, times not decreasing."""
     import os
     sub, special = _FT_TABLES[tag]
     rows = []
@@ -117,14 +118,25 @@ def _ft_table(node, tag: str, case_dir: str | None):
                 try:
                     vals = [math.nan if special and f.lower() == "none" else float(f) for f in fields]
                 except ValueError:
-                    if not rows:
-                        continue                   # a header line
+                    try:
+                        float(fields[0])
+                        numeric_time = True
+                    except ValueError:
+                        numeric_time = False
+                    if not rows and not numeric_time:
+                        continue                   # a header line (its first field is not a time)
                     raise CaseError(f"'{line}' is not a row of numbers", os.path.basename(path), lineno,
                                     "time;x;y;z" + (" (none for a free component)" if special else "")) from None
+                free = [special and k > 0 and f.lower() == "none" for k, f in enumerate(fields[:4])]
+                if not all(fr or math.isfinite(v) for fr, v in zip(free, vals[:4])):
+                    raise CaseError(f"'{line}' holds a value that is not a finite number", os.path.basename(path),
+                                    lineno, "finite numbers" + (" or none" if special else ""))
                 if len(vals) < 4:
                     raise CaseError(f"row has {len(vals)} column(s), 4 are needed", os.path.basename(path), lineno,
                                     "time;x;y;z")
                 rows.append((vals[0], tuple(vals[1:4])))
+        if len(rows) < 2:
+            raise CaseError(f"the table has {len(rows)} data row(s)", os.path.basename(path), None, "at least 2 rows")
     else:
         for c in node.children:
             if c.tag != sub:
@@ -132,7 +144,10 @@ def _ft_table(node, tag: str, case_dir: str | None):
             vals = []
             for a in "xyz":
                 v = (c.get(a) or "").strip()
-                vals.append(math.nan if special and v.lower() == "none" else (c.float(a) if v else 0.0))
+                if special and (not v or v.lower() == "none"):
+                    vals.append(math.nan)            # free (a missing component too, as DualSPHysics)
+                else:
+                    vals.append(c.float(a) if v else 0.0)
             rows.append((c.float("time"), tuple(vals)))
     if not rows:
         raise node.error(f"<{tag}> has no rows", f"<{sub} time= x= y= z=> rows or file=")
@@ -501,8 +516,8 @@ def ft_predictor(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -
     h = 0.5 * dt
     c0, v0, w0, r0 = st.pre
     st.center[...] = c0 + h * v0
-    st.fvel[...] = _impose(v0 + h * acc, None if imposed is None else imposed[0])
-    st.fomega[...] = _impose(w0 + h * alpha, None if imposed is None else imposed[1])
+    st.fvel[...] = _impose(v0 + h * acc, None if imposed is None else imposed[0]) * st.tdof
+    st.fomega[...] = _impose(w0 + h * alpha, None if imposed is None else imposed[1]) * st.rdof
     for b in range(st.nbody):
         st.rot[b] = rotation_matrix(h * w0[b]) @ r0[b]
 
@@ -514,8 +529,8 @@ def ft_corrector(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -
     st.pre = None
     if hold:
         return
-    v1 = _impose(v0 + dt * acc, None if imposed is None else imposed[0])
-    w1 = _impose(w0 + dt * alpha, None if imposed is None else imposed[1])
+    v1 = _impose(v0 + dt * acc, None if imposed is None else imposed[0]) * st.tdof   # the DOF win (FtApplyConstraints)
+    w1 = _impose(w0 + dt * alpha, None if imposed is None else imposed[1]) * st.rdof
     st.center[...] = c0 + 0.5 * dt * (v0 + v1)
     st.fvel[...] = v1
     st.fomega[...] = w1
@@ -529,8 +544,8 @@ def ft_verlet(st: FtState, acc, alpha, dt: float, hold: bool, imposed=None) -> N
     if hold:
         return
     st.center += dt * st.fvel
-    st.fvel[...] = _impose(st.fvel + dt * acc, None if imposed is None else imposed[0])
-    st.fomega[...] = _impose(st.fomega + dt * alpha, None if imposed is None else imposed[1])
+    st.fvel[...] = _impose(st.fvel + dt * acc, None if imposed is None else imposed[0]) * st.tdof
+    st.fomega[...] = _impose(st.fomega + dt * alpha, None if imposed is None else imposed[1]) * st.rdof
     for b in range(st.nbody):
         st.rot[b] = rotation_matrix(dt * st.fomega[b]) @ st.rot[b]
 

@@ -653,7 +653,10 @@ def build_accinputs(node: Node, case_dir: str) -> tuple[AccInput, ...]:
             raise c.error("<accinput> has no acceleration table", "<acctimes><timevalue .../></acctimes> or "
                           "<acctimesfile value=\"file.csv\"/>")
         fname = ""
-        if tv is not None:
+        if tv is not None and tv.get("file"):       # JLinearValue::ReadXmlValues: <acctimes file=> is a table file
+            fname = tv.get("file")
+            rows = read_table(os.path.join(case_dir, fname), 7, tv)
+        elif tv is not None:
             rows = []
             for r in tv.children:
                 if r.tag != "timevalue":

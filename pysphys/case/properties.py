@@ -15,6 +15,7 @@ values ``Restitution_Coefficient_User`` and ``Kfric_User`` replacing the restitu
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 
@@ -127,8 +128,8 @@ def _lookup(props, names, value: str):
     return None
 
 
-def dem_materials(properties: Node | None, floatings: Node | None, case_dir: str, blocks, file: str | None
-                  ) -> dict[int, DemMaterial]:
+def dem_materials(properties: Node | None, floatings: Node | None, case_dir: str, blocks, file: str | None,
+                  line: int | None = None) -> dict[int, DemMaterial]:
     """Global mk -> :class:`DemMaterial` for every fixed, moving and floating block (DualSPHysics' LoadDemData:
     each needs the four values; a missing one is an error naming the block)."""
     props, links = linked_properties(properties, floatings, case_dir, blocks.mkboundfirst, blocks.mkfluidfirst)
@@ -146,7 +147,7 @@ def dem_materials(properties: Node | None, floatings: Node | None, case_dir: str
             except (TypeError, ValueError):
                 raise CaseError(f"DEM (RigidAlgorithm 2): object mk={b.mk} (mkbound={b.mkrel}) has no valid {v}"
                                 + (f" in its properties ({'+'.join(names)})" if names else " (no property is linked "
-                                   "to it)"), file, None,
+                                   "to it)"), file, line,
                                 "a <property> with <Young_Modulus>, <PoissonRatio>, <Restitution_Coefficient> and "
                                 "<Kfric value=...> linked to every boundary mk") from None
         for v, user in (("Restitution_Coefficient", "Restitution_Coefficient_User"), ("Kfric", "Kfric_User")):
@@ -155,11 +156,14 @@ def dem_materials(properties: Node | None, floatings: Node | None, case_dir: str
                 try:
                     got[v] = float(x)
                 except ValueError:
-                    raise CaseError(f"{user}=\"{x}\" of mk={b.mk} is not a number", file, None, "a number") from None
-        if not (got["Restitution_Coefficient"] > 0.0) or got["Young_Modulus"] <= 0.0:
-            raise CaseError(f"DEM: mk={b.mk} (mkbound={b.mkrel}) has Young_Modulus {got['Young_Modulus']:g} and "
-                            f"Restitution_Coefficient {got['Restitution_Coefficient']:g}", file, None,
-                            "Young_Modulus > 0 and a restitution coefficient > 0")
+                    raise CaseError(f"{user}=\"{x}\" of mk={b.mk} is not a number", file, line, "a number") from None
+        e_, nu, rest, mu = (got["Young_Modulus"], got["PoissonRatio"], got["Restitution_Coefficient"],
+                            got["Kfric"])
+        if not (math.isfinite(e_) and e_ > 0 and -1 < nu < 1 and 0 < rest <= 1 and math.isfinite(mu) and mu >= 0):
+            raise CaseError(f"DEM: mk={b.mk} (mkbound={b.mkrel}, {'+'.join(names) or 'no property'}) has "
+                            f"Young_Modulus {e_:g}, PoissonRatio {nu:g}, restitution {rest:g}, Kfric {mu:g}", file,
+                            line, "a finite Young_Modulus > 0, -1 < PoissonRatio < 1, 0 < restitution <= 1, "
+                            "a finite Kfric >= 0")
         out[b.mk] = DemMaterial(young=got["Young_Modulus"], poisson=got["PoissonRatio"],
                                 restitu=got["Restitution_Coefficient"], kfric=got["Kfric"], names="+".join(names))
     return out

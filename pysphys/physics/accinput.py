@@ -11,12 +11,12 @@ interpolated linearly in time (its end values outside it); ω and v_lin are inte
 JDsAccInput's ``ComputeVelocity`` does (zero at the first row, then v_k = v_{k−1} + a_k (t_k − t_{k−1})) and
 interpolated the same way.
 
-Two deviations from DualSPHysics' ``JDsAccInput::RunCpu`` (v5.4), both where its code departs from the rotating
-frame it describes: the angular terms are added whenever ω or dω/dt is non-zero (DualSPHysics skips all three
-when dω/dt is zero, so a frame turning at a constant rate has no centrifugal and no Coriolis term), and the
-Coriolis term uses v_i − v_lin in every component (DualSPHysics subtracts v_lin in one of the two products of
-each component only). Cases with a linear acceleration only, and rotations whose ω and dω/dt vanish together,
-give DualSPHysics' numbers.
+The angular terms follow DualSPHysics' ``JDsAccInput::RunCpu`` (v5.4) exactly, including where its code departs
+from a rigid rotating frame: all three are added only while dω/dt is non-zero (a frame turning at a constant rate
+gets none), ω × (ω × r) enters with a plus sign (it points inwards), and the Coriolis term is
+2 (ω_y v_z − ω_z (v_y − v_lin,y), ω_z v_x − ω_x (v_z − v_lin,z), ω_x v_y − ω_y (v_x − v_lin,x)) — v_lin subtracted in
+one product of each component. Cases with a linear acceleration only, and any case run in both codes, give
+DualSPHysics' numbers.
 """
 
 from __future__ import annotations
@@ -59,22 +59,21 @@ def _cross(ax, ay, az, bx, by, bz):
 
 @njit(cache=True, inline="always")
 def frame_acceleration(x, y, z, vx, vy, vz, centre, acclin, accang, velang, vellin):
-    """The moving frame's acceleration (3 floats) at a particle at (x, y, z) moving at (vx, vy, vz)."""
+    """The input's acceleration (3 floats) at a particle at (x, y, z) moving at (vx, vy, vz) (module docstring)."""
     rx = x - centre[0]
     ry = y - centre[1]
     rz = z - centre[2]
     ax = acclin[0]
     ay = acclin[1]
     az = acclin[2]
-    wx, wy, wz = velang[0], velang[1], velang[2]
-    if accang[0] != 0.0 or accang[1] != 0.0 or accang[2] != 0.0 or wx != 0.0 or wy != 0.0 or wz != 0.0:
+    if accang[0] != 0.0 or accang[1] != 0.0 or accang[2] != 0.0:
+        wx, wy, wz = velang[0], velang[1], velang[2]
         tx, ty, tz = _cross(accang[0], accang[1], accang[2], rx, ry, rz)        # dω/dt × r
         ix, iy, iz = _cross(wx, wy, wz, rx, ry, rz)
         cx, cy, cz = _cross(wx, wy, wz, ix, iy, iz)                             # ω × (ω × r)
-        kx, ky, kz = _cross(wx, wy, wz, vx - vellin[0], vy - vellin[1], vz - vellin[2])   # ω × (v − v_lin)
-        ax += tx + cx + 2.0 * kx
-        ay += ty + cy + 2.0 * ky
-        az += tz + cz + 2.0 * kz
+        ax += tx + cx + 2.0 * (wy * vz - wz * (vy - vellin[1]))                 # Coriolis as DualSPHysics codes it
+        ay += ty + cy + 2.0 * (wz * vx - wx * (vz - vellin[2]))
+        az += tz + cz + 2.0 * (wx * vy - wy * (vx - vellin[0]))
     return ax, ay, az
 
 
@@ -108,10 +107,13 @@ def accinput_add_np(n, pos, vel, kind, mk, ace, kindsel, mksel, centre, acclin, 
     w = np.asarray(velang, float)
     dw = np.asarray(accang, float)
     a = np.broadcast_to(np.asarray(acclin, float), r.shape).copy()
-    if np.any(dw != 0) or np.any(w != 0):
+    if np.any(dw != 0):
         wb = np.broadcast_to(w, r.shape)
-        a += np.cross(np.broadcast_to(dw, r.shape), r) + np.cross(wb, np.cross(wb, r)) \
-            + 2.0 * np.cross(wb, v - np.asarray(vellin, float))
+        vl = np.asarray(vellin, float)
+        cor = 2.0 * np.column_stack([w[1] * v[:, 2] - w[2] * (v[:, 1] - vl[1]),
+                                     w[2] * v[:, 0] - w[0] * (v[:, 2] - vl[2]),
+                                     w[0] * v[:, 1] - w[1] * (v[:, 0] - vl[0])])
+        a += np.cross(np.broadcast_to(dw, r.shape), r) + np.cross(wb, np.cross(wb, r)) + cor
     ace[:n][ok] += a - np.asarray(gsub, float)
 
 

@@ -43,26 +43,29 @@ def test_frame_velocity_is_integrated_row_by_row_as_jdsaccinput():
     np.testing.assert_allclose(interp_rows(9.0, t, v), v[-1])           # after it: its last row
 
 
-def test_the_term_is_the_frame_formula_for_one_particle():
-    """a = a_lin + dω/dt × r + ω × (ω × r) + 2 ω × (v − v_lin), r = x − centre, gravity removed when asked."""
+def test_the_term_is_dualsphysics_formula_for_one_particle():
+    """a = a_lin + dω/dt × r + ω × (ω × r) + 2 (ω_y v_z − ω_z (v_y − vl_y), ...), r = x − centre, gravity removed
+    when asked — JDsAccInput::RunCpu's terms exactly; with dω/dt = 0 no angular term at all (its rule)."""
     pos = np.array([[1.5, 0.0, 0.2]])
-    vel = np.array([[0.3, 0.0, -0.4]])
+    vel = np.array([[0.3, 0.1, -0.4]])
     kind = np.array([KIND_FLUID], np.int8)
     mk = np.array([1], np.int32)
     sel = np.array([False, True])
     centre = np.array([0.5, 0.0, 0.2])                                  # r = (1, 0, 0)
-    lin, dw, w, vl = np.array([0.1, 0, 0.2]), np.array([0, 3.0, 0]), np.array([0, 2.0, 0]), np.array([0.1, 0, 0])
+    lin, dw, w, vl = np.array([0.1, 0, 0.2]), np.array([0, 3.0, 0]), np.array([0.5, 2.0, 0]), np.array([0.1, 0.2, 0.3])
     g = np.array([0, 0, -9.81])
     ace = np.zeros((1, 3))
     accinput_add(1, pos, vel, kind, mk, ace, KIND_FLUID, sel, centre, lin, dw, w, vl, g)
-    r, v = np.array([1.0, 0, 0]), vel[0] - vl
-    expect = lin + np.cross(dw, r) + np.cross(w, np.cross(w, r)) + 2 * np.cross(w, v) - g
+    r, v = np.array([1.0, 0, 0]), vel[0]
+    cor = 2 * np.array([w[1] * v[2] - w[2] * (v[1] - vl[1]), w[2] * v[0] - w[0] * (v[2] - vl[2]),
+                        w[0] * v[1] - w[1] * (v[0] - vl[0])])
+    expect = lin + np.cross(dw, r) + np.cross(w, np.cross(w, r)) + cor - g
     np.testing.assert_allclose(ace[0], expect, atol=1e-14)
-    assert expect[0] == pytest.approx(0.1 - 4.0 - 1.6)                  # ω×(ω×r) = −4 r̂, 2 ω×v: −1.6 x̂
-    # a steady rotation (dω/dt = 0) keeps its ω terms (DualSPHysics' code drops them; see the module)
+    assert cor[0] == pytest.approx(2 * 2.0 * -0.4)                     # v_lin not subtracted in that product
+    # a steady rotation (dω/dt = 0): no angular term (DualSPHysics' rule)
     ace[:] = 0.0
     accinput_add(1, pos, vel, kind, mk, ace, KIND_FLUID, sel, centre, lin, 0 * dw, w, vl, 0 * g)
-    np.testing.assert_allclose(ace[0], lin + np.cross(w, np.cross(w, r)) + 2 * np.cross(w, v), atol=1e-14)
+    np.testing.assert_allclose(ace[0], lin, atol=1e-14)
 
 
 def test_numba_matches_numpy_reference_and_touches_only_the_chosen_particles():
@@ -292,3 +295,13 @@ def test_gencase_copies_the_table_and_the_solver_applies_it(tmp_path):
     last = io_parts.read_part(io_parts.list_parts(str(out / "run" / "data"))[-1][1])
     fl = last.kind == KIND_FLUID
     assert float(np.mean(np.asarray(last.vel[fl], float)[:, 0])) > 0.05     # pushed along +x (3 m/s² for 0.1 s)
+
+
+def test_acctimes_file_form(tmp_path):
+    """<acctimes file=> reads the table from a file (JLinearValue::ReadXmlValues' file attribute)."""
+    from pysphys.case import load_case
+    (tmp_path / "t.csv").write_text("0;1;0;0;0;0;0\n2;3;0;0;0;0;0\n")
+    p = _def_with(tmp_path, '<accinputs><accinput mkfluid="0"><globalgravity value="1"/><acctimes file="t.csv"/>'
+                  '</accinput></accinputs>')
+    a, = load_case(str(p)).execution.special.accinputs
+    assert a.file == "t.csv" and a.times == (0.0, 2.0) and a.acclin[1] == (3.0, 0.0, 0.0)

@@ -271,3 +271,23 @@ def test_a_floating_body_crosses_a_periodic_side(tmp_path):
     q0 = lattice_2d(0.4, 0.48, 0.32, 0.4, 0.02)
     d0 = np.sort(np.linalg.norm(q0[:, None, :] - q0[None, :, :], axis=2).ravel())
     np.testing.assert_allclose(d, d0, atol=1e-9)                                   # rigid, not split
+
+
+@pytest.mark.parametrize("bad", ['<Young_Modulus value="nan" />', '<Young_Modulus value="inf" />',
+                                 '<PoissonRatio value="1.5" />', '<Restitution_Coefficient value="1.2" />',
+                                 '<Kfric value="-0.1" />'])
+def test_bad_materials_are_refused_at_gencase(tmp_path, bad):
+    """A material that would make the contact NaN (E not finite, ν outside (−1, 1), e outside (0, 1], μ < 0) is
+    one line at gencase, at the RigidAlgorithm parameter."""
+    from pysphys.errors import CaseError
+    from pysphys.gencase import run_gencase
+    import re
+    tag = bad.split()[0][1:]
+    mats = re.sub(rf"<{tag} value=\"[^\"]*\" />", bad, MATERIALS, count=1)     # the first material: rubber
+    assert mats != MATERIALS
+    (tmp_path / "mats.xml").write_text(mats)
+    (tmp_path / "D_Def.xml").write_text(_dem_def('<properties><propertyfile file="mats.xml" path="materials"/>'
+                                                 '<links><link mkbound="0" property="concrete"/></links></properties>'))
+    with pytest.raises(CaseError, match="DEM: mk=11") as e:
+        run_gencase(str(tmp_path / "D_Def.xml"), str(tmp_path / "o" / "D"))
+    assert e.value.line is not None

@@ -533,3 +533,30 @@ def test_two_bodies_collide_and_bounce_off_without_passing_through(tmp_path):
         pb = pd.pos[pd.mk == 12]
         gap.append(float(np.min(pb[:, 0]) - np.max(pa[:, 0])))
     assert min(gap) > 0.5 * dp                                   # never overlapping
+
+
+def test_imposed_tables_from_files_missing_components_and_the_dof(tmp_path):
+    """<linearvel file=> through gencase (the file is copied), a <vel> without z is free in z (DualSPHysics reads
+    a missing component as none), and in 2-D an imposed y velocity stays 0 (the DOF win)."""
+    text = EX03.read_text().replace(
+        '<floating mkbound="1" relativeweight="0.5" comment="a body half as dense as water" />',
+        '<floating mkbound="1" relativeweight="0.5">\n                <linearvel file="imposed.csv"/>\n'
+        '            </floating>')
+    (tmp_path / "imposed.csv").write_text("time;x;y;z\n0;0.2;1;none\n1;0.2;1;none\n")
+    xml = tmp_path / "F_Def.xml"
+    xml.write_text(text)
+    r = _cli("gencase", xml, tmp_path / "g" / "Case", "--dp", "0.1")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "g" / "imposed.csv").exists()
+    r = _cli("solver", tmp_path / "g" / "Case", tmp_path / "o", "--tmax", "0.1")
+    assert r.returncode == 0, r.stderr
+    m = _csv(tmp_path / "o" / "FloatingMotion.csv")
+    np.testing.assert_allclose(m["Velx [m/s]"][1:], 0.2, atol=1e-12)
+    np.testing.assert_array_equal(m["Vely [m/s]"], 0.0)
+    np.testing.assert_array_equal(m["Centery [m]"], m["Centery [m]"][0])
+    assert np.any(m["Velz [m/s]"][1:] != 0.0)                      # z stays free
+    from pysphys.case.model import Node
+    from pysphys.boundaries.floating import _ft_table
+    node = Node("linearvel", {}, (Node("vel", {"time": "0", "x": "1"}, (), "", 3, "f.xml"),), "", 2, "f.xml")
+    times, rows = _ft_table(node, "linearvel", None)
+    assert rows[0][0] == 1.0 and math.isnan(rows[0][1]) and math.isnan(rows[0][2])

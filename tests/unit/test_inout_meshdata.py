@@ -358,3 +358,15 @@ def test_3d_level_varies_across_the_zone(tmp_path):
     np.testing.assert_allclose(zs, 0.1 + 0.5 * xy[:, 1] + 0.05 * t, rtol=0, atol=1e-9)
     np.testing.assert_allclose(d["inout_zmesh0_vals"], [[0.1 + 0.5 * y for y in xy[:, 1]],
                                                         [0.15 + 0.5 * y for y in xy[:, 1]]], atol=1e-12)
+
+
+def test_a_file_in_dualsphysics_own_number_format(tmp_path):
+    """DualSPHysics' mesh gauges write %20.12E / %15.7E (padded with blanks) and 'time [s]' labels: still ';'."""
+    l1 = ["JMeshTDatas-200817", "VelDir", "m/s", "float", "false", "2", "1", "1"] + \
+        [f"{v:20.12E}" for v in (0, 0, 0, 0.1, 0, 0, 0, 0, 0, 0, 0, 0)] + ["1", "0", "0"]
+    rows = [";".join([f"{t:20.12E}"] + [f"{v:15.7E}" for v in vals]) for t, vals in ((0.0, (1.0, 2.0)),
+                                                                                   (1.0, (3.0, 4.0)))]
+    p = tmp_path / "real.csv"
+    p.write_text("\n".join([HEAD0, ";".join(l1), "time [s];v(0:0:0);v(1:0:0)"] + rows) + "\n")
+    md = mdat.read_meshdata_csv(str(p))
+    np.testing.assert_allclose(mdat.mesh_value(md, 0.5, np.array([[0.05, 0, 0]]))[0, 0], 2.5)

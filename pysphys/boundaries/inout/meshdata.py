@@ -85,12 +85,13 @@ def read_meshdata_csv(path: str, line: int | None = None, timeloop: tuple[float,
     if len(body) < 4:
         raise CaseError("the mesh data file does not have enough lines", fname, None,
                         "3 header lines and at least one row of data")
-    head = "\n".join(ln for _, ln in body[:20])
-    nsp, nsc, nco = head.count(" ") + head.count("\t"), head.count(";"), head.count(",")
-    sep = "\t" if nsp >= nsc and nsp >= nco else (";" if nsc >= nco else ",")
+    # the separator from the definition line (';', else ',', else blanks): DualSPHysics' own files pad their
+    # numbers (%15.7E) and label columns "time [s]", so counting blanks over the file would mislead
+    defline = body[1][1]
+    sep = ";" if ";" in defline else ("," if "," in defline else "\t")
     if sep == "\t":
         body = [(k, "\t".join(ln.split())) for k, ln in body]
-    l0, l1 = _split(body[0][1], sep), _split(body[1][1], sep)
+    l0, l1 = [f.strip() for f in _split(body[0][1], sep)], [f.strip() for f in _split(body[1][1], sep)]
     if l0[0].strip() != "Format" or l1[0].strip() != FORMAT:
         raise CaseError(f"format '{l0[0].strip()}={l1[0].strip()}' is not 'Format={FORMAT}'", fname, body[1][0],
                         f"DualSPHysics' mesh data CSV ({FORMAT}; SimpleCSV and other layouts are not read)")
