@@ -321,8 +321,9 @@ class _Runner:
         self.st.code = VOID
 
     def c_setmknextbound(self, cmd):
-        """``<setmknextbound next="true">``: the current mkbound + 1 (after a fluid or void mk: the next after the
-        highest mkbound drawn); ``next="false"`` changes nothing."""
+        """``<setmknextbound next="true">`` (``next`` required by the schema): the current mkbound + 1; after a fluid
+        or void mk, the next after the highest mkbound drawn so far (not the last one set); ``next="false"``
+        changes nothing."""
         if not cmd.bool("next", True):
             return
         cur = self.st.code
@@ -524,7 +525,7 @@ class _Runner:
         shape = Beach(p, ylo, yhi, self.lat.dp, direct=bool(mask))
         # as a masked prism: a masked beach draws its remaining faces only (GenCase's count for DualSPHysics'
         # 14_DEM bowling alley, mask="1|2|5" in full mode, is its slope and floor: 530 particles; CasePeriodicity
-        # fills the inside of its masked beaches with fillvoidpoint)
+        # fills the inside of its masked beaches with fillvoidpoint) — any mask= value, even one naming no face
         if mask:
             n = draw_shape(self.lat, shape, self.st.code, selector=lambda q: shape.faces_within(q, mask, self.lat.is2d))
         else:

@@ -217,14 +217,13 @@ def test_materials_from_properties(tmp_path):
     wall, body = mats[10], mats[11]
     assert (wall.young, wall.poisson, wall.restitu, wall.kfric) == (3e10, 0.2, 0.65, 0.6)
     assert (body.young, body.restitu, body.names) == (1e7, 0.5, "rubber")
-    # a wall with no property is refused, naming it
+    # a wall with no property is refused, naming it, at gencase (at the RigidAlgorithm parameter's line)
     (tmp_path / "E_Def.xml").write_text(_dem_def('<properties><propertyfile file="mats.xml" path="materials"/>'
                                                  '</properties>'))
-    run_gencase(str(tmp_path / "E_Def.xml"), str(tmp_path / "out2" / "E"))
-    case = load_case(str(tmp_path / "out2" / "E.xml"))
     from pysphys.errors import CaseError
-    with pytest.raises(CaseError, match=r"object mk=10 \(mkbound=0\) has no valid Kfric"):
-        dem_materials(case.properties, case.floatings, case.directory, case.execution.particles, "E.xml")
+    with pytest.raises(CaseError, match=r"object mk=10 \(mkbound=0\) has no valid Kfric") as e:
+        run_gencase(str(tmp_path / "E_Def.xml"), str(tmp_path / "out2" / "E"))
+    assert e.value.line is not None
     (tmp_path / "F_Def.xml").write_text(_dem_def('<properties><links><link mkbound="0" property="steel"/></links>'
                                                  '</properties>'))
     with pytest.raises(CaseError, match="property 'steel' not found"):     # gencase checks the links
