@@ -15,7 +15,9 @@ DualSPHysics implements):
 
 with dt_F = ``DemDtForce`` (the symplectic half step in the predictor, the step in the corrector, the previous
 step with Verlet). The per-pair rate 8/t_c = (8/3.21)(kn/m*)^0.4 |vn|^0.2 (t_c Hertz's contact time) of every
-pair within the support enters the time step through the viscous bound, for particles that touch something.
+pair within the support enters the time step through the viscous bound — for every floating particle that has
+such a pair, as DualSPHysics' GPU code counts it (its CPU code only for particles already in contact, which lets
+a stiff body reach a wall with the time step of free flight: a first impact then overshoots).
 Ft is added along t as DualSPHysics' code adds it (it opposes sliding when kn dt_F < gn, the usual case).
 """
 
@@ -79,7 +81,7 @@ def dem_ace(fidx, pos, vel, kind, mk, body_of_mk, mass_mk, massp_mk, tau_mk, res
 
     Per global mk (arrays indexed by mk): ``body_of_mk`` (1 for a floating body, 0 for a wall, −1 for fluid or
     unused), the body mass M (0 for walls), the particle mass, τ, e and μ. Gather only: row k for particle
-    fidx[k]. The rate is 0 for a particle that touches nothing (DualSPHysics' CPU rule)."""
+    fidx[k]. The rate counts every pair within the support (DualSPHysics' GPU rule)."""
     nf = fidx.shape[0]
     acc = np.zeros((nf, 3))
     rates = np.zeros(nf)
@@ -117,8 +119,7 @@ def dem_ace(fidx, pos, vel, kind, mk, body_of_mk, mass_mk, massp_mk, tau_mk, res
         acc[k, 0] = ax
         acc[k, 1] = ay
         acc[k, 2] = az
-        if ax != 0.0 or ay != 0.0 or az != 0.0:
-            rates[k] = rmax
+        rates[k] = rmax
     return acc, rates
 
 
@@ -154,6 +155,5 @@ def dem_ace_np(fidx, pos, vel, kind, mk, body_of_mk, mass_mk, massp_mk, tau_mk, 
             t = dvt / vt if vt else np.zeros(3)
             ft = min((kfric_mk[mk[i]] + kfric_mk[mk[b]]) / 2 * fn * math.tanh(8 * vt), (kn * dtforce - gn) * vt / 3.5)
             acc[k] += (fn * n + ft * t) / massp_mk[mk[i]]
-        if np.any(acc[k] != 0):
-            rates[k] = rmax
+        rates[k] = rmax
     return acc, rates

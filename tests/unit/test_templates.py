@@ -19,7 +19,9 @@ from lxml import etree
 
 REPO = Path(__file__).resolve().parents[2]
 DOC = REPO / "doc" / "xml_format"
-TEMPLATES = sorted(DOC.glob("*.xml"))
+#: XML data files the templates read (not cases themselves)
+DATA_XML = {"Materials_DEM.xml"}
+TEMPLATES = sorted(p for p in DOC.glob("*.xml") if p.name not in DATA_XML)
 
 
 def _load_case_or_skip():
@@ -214,3 +216,17 @@ def test_accinput_template_reads_as_documented(parsed):
     assert (b.mks, b.globalgravity, b.tstart, b.tend) == ((1,), True, 0.5, 2.0)
     assert b.accang == ((0.0, 0.0, 0.0), (0.0, 0.4, 0.0), (0.0, -0.4, 0.0), (0.0, 0.0, 0.0))
     assert all(r == (0.0, 0.0, 0.0) for r in b.acclin)
+
+
+def test_properties_template_gives_every_boundary_mk_a_material(parsed, tmp_path):
+    """_FmtXML_Properties.xml: the tank is steel with the user restitution 0.6 (the first property by name that
+    has it), the two blocks wood; gencase resolves them (and copies the material file)."""
+    from pysphys.case import load_case
+    from pysphys.case.properties import dem_materials
+    from pysphys.gencase import run_gencase
+    run_gencase(str(DOC / "_FmtXML_Properties.xml"), str(tmp_path / "P"))
+    assert (tmp_path / "Materials_DEM.xml").exists()
+    case = load_case(str(tmp_path / "P.xml"))
+    m = dem_materials(case.properties, case.floatings, case.directory, case.execution.particles, "P.xml")
+    assert (m[10].young, m[10].restitu, m[10].names) == (2.0e11, 0.6, "bouncy_less+steel")
+    assert m[11].young == m[12].young == 1.0e10 and m[11].restitu == 0.5
