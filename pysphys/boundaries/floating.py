@@ -106,37 +106,9 @@ def _ft_table(node, tag: str, case_dir: str | None):
     rows = []
     ref = node.get("file")
     if ref:
+        from ..case.loader import read_table
         path = ref if os.path.isabs(ref) or case_dir is None else os.path.join(case_dir, ref)
-        if not os.path.isfile(path):
-            raise node.error(f"<{tag} file=\"{ref}\">: file not found ({path})", "a file relative to the case")
-        with open(path, encoding="utf-8", errors="replace") as fh:
-            for lineno, raw in enumerate(fh, start=1):
-                line = raw.split("#", 1)[0].strip()
-                if not line:
-                    continue
-                fields = [f for f in (line.replace(";", " ").replace(",", " ").split())]
-                try:
-                    vals = [math.nan if special and f.lower() == "none" else float(f) for f in fields]
-                except ValueError:
-                    try:
-                        float(fields[0])
-                        numeric_time = True
-                    except ValueError:
-                        numeric_time = False
-                    if not rows and not numeric_time:
-                        continue                   # a header line (its first field is not a time)
-                    raise CaseError(f"'{line}' is not a row of numbers", os.path.basename(path), lineno,
-                                    "time;x;y;z" + (" (none for a free component)" if special else "")) from None
-                free = [special and k > 0 and f.lower() == "none" for k, f in enumerate(fields[:4])]
-                if not all(fr or math.isfinite(v) for fr, v in zip(free, vals[:4])):
-                    raise CaseError(f"'{line}' holds a value that is not a finite number", os.path.basename(path),
-                                    lineno, "finite numbers" + (" or none" if special else ""))
-                if len(vals) < 4:
-                    raise CaseError(f"row has {len(vals)} column(s), 4 are needed", os.path.basename(path), lineno,
-                                    "time;x;y;z")
-                rows.append((vals[0], tuple(vals[1:4])))
-        if len(rows) < 2:
-            raise CaseError(f"the table has {len(rows)} data row(s)", os.path.basename(path), None, "at least 2 rows")
+        rows = [(r[0], tuple(r[1:4])) for r in read_table(path, 4, node, none_ok=special)]
     else:
         for c in node.children:
             if c.tag != sub:

@@ -895,8 +895,11 @@ def _check_domain_value(v: str, c: Node, axis: str, tag: str) -> None:
 # --------------------------------------------------------------------------------------------------------
 # data files (velocityfile*, zsurffile)
 # --------------------------------------------------------------------------------------------------------
-def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
-    """Rows of a ``;``/``,``-separated numeric table (``#`` comments, header lines skipped).
+def read_table(path: str, ncols: int, ref: Node, none_ok: bool = False) -> list[tuple[float, ...]]:
+    """Rows of a ``;``/``,``-separated (or blank-separated) numeric table: ``#`` comments; a header line before
+    the first row is skipped when its first field is not a number (a row with a bad value is an error, not a
+    header). With ``none_ok`` a value column may read ``none`` (NaN: a free component, JLinearValue's special
+    values).
 
     Errors are located ``datafile:LINE`` (or at the XML element ``ref`` when the file is missing).
     At least 2 rows are required (DualSPHysics' JLinearValue); times must not decrease.
@@ -907,6 +910,7 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
         raise ref.error(f"<{ref.tag} {attr}=\"{ref.get(attr)}\">: file not found ({path})",
                         "a file relative to the case directory")
     rows: list[tuple[float, ...]] = []
+    expect = f"{ncols} numbers separated by ';' or ','" + (" (none for a free value)" if none_ok else "")
     with open(path, encoding="utf-8", errors="replace") as fh:
         for lineno, raw in enumerate(fh, start=1):
             line = raw.split("#", 1)[0].strip()
@@ -916,16 +920,15 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
             fields = [f.strip() for f in re.split(r"[;,]", line)] if re.search(r"[;,]", line) else line.split()
             while fields and fields[-1] == "":
                 fields.pop()
+            free = [none_ok and k > 0 and f.lower() == "none" for k, f in enumerate(fields)]
             try:
-                nums = [float(f) for f in fields]
+                nums = [math.nan if fr else float(f) for f, fr in zip(fields, free)]
             except ValueError:
-                if not rows:
+                if not rows and not _is_number(fields[0] if fields else ""):
                     continue            # a header line
-                raise CaseError(f"'{line}' is not a row of numbers", fname, lineno,
-                                f"{ncols} numbers separated by ';' or ','") from None
-            if not all(math.isfinite(v) for v in nums):
-                raise CaseError(f"'{line}' holds a value that is not a finite number", fname, lineno,
-                                f"{ncols} finite numbers separated by ';' or ','")
+                raise CaseError(f"'{line}' is not a row of numbers", fname, lineno, expect) from None
+            if not all(fr or math.isfinite(v) for v, fr in zip(nums, free)):
+                raise CaseError(f"'{line}' holds a value that is not a finite number", fname, lineno, expect)
             if len(nums) < ncols:
                 raise CaseError(f"row has {len(nums)} column(s), {ncols} are needed", fname, lineno,
                                 _COLUMNS.get(ncols, f"{ncols} columns"))
@@ -938,7 +941,16 @@ def read_table(path: str, ncols: int, ref: Node) -> list[tuple[float, ...]]:
     return rows
 
 
-_COLUMNS = {2: "time;v (or time;zsurf)", 5: "time;v;v2;z;z2", 7: "time;v;v2;v3;z;z2;z3 (accinput: time;linx;liny;linz;angx;angy;angz)"}
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+_COLUMNS = {2: "time;v (or time;zsurf)", 4: "time;x;y;z", 5: "time;v;v2;z;z2",
+            7: "time;v;v2;v3;z;z2;z3 (accinput: time;linx;liny;linz;angx;angy;angz)"}
 
 
 # --------------------------------------------------------------------------------------------------------
