@@ -103,6 +103,8 @@ def test_load_options(tmp_path):
     (lambda s: "\n".join(s.splitlines()[:3]) + "\n", "does not have enough lines"),
     (lambda s: s.replace("\n2.0;", "\n-1.0;"), "before the previous row"),
     (lambda s: s.replace(";2;3;1;", ";2;0;1;"), "at least one node"),
+    (lambda s: s.replace(";2;3;1;", ";2;inf;1;"), "not a finite number"),
+    (lambda s: s.replace(";2;3;1;", ";2;99999;9999;"), "more than 1e8 nodes"),
 ])
 def test_malformed_files_are_one_line_errors(tmp_path, edit, match):
     p = _example(tmp_path)
@@ -370,3 +372,11 @@ def test_a_file_in_dualsphysics_own_number_format(tmp_path):
     p.write_text("\n".join([HEAD0, ";".join(l1), "time [s];v(0:0:0);v(1:0:0)"] + rows) + "\n")
     md = mdat.read_meshdata_csv(str(p))
     np.testing.assert_allclose(mdat.mesh_value(md, 0.5, np.array([[0.05, 0, 0]]))[0, 0], 2.5)
+
+
+def test_a_timeloop_over_rows_of_one_time_is_refused(tmp_path):
+    """Two rows at the same time: a loop from one to the other would span no time (found by a fuzzer)."""
+    p = _write(tmp_path / "d.csv", "VelDir", "float", False, (1, 1, 1), (0, 0, 0), ((0, 0, 0),) * 3,
+               [(0.0, [1.0]), (1.0, [2.0]), (1.0, [3.0])])
+    with pytest.raises(CaseError, match="the loop's first row is its last one"):
+        mdat.read_meshdata_csv(str(p), timeloop=(1.0, 2.0))

@@ -107,8 +107,11 @@ def read_meshdata_csv(path: str, line: int | None = None, timeloop: tuple[float,
     try:
         npt = np.array([int(float(v)) for v in l1[5:8]], np.int64)
         geo = np.array([float(v) for v in l1[8:20]], float)
-    except ValueError:
-        raise CaseError("Npt, PtRef or Vec is not a number", fname, body[1][0], "numbers") from None
+    except (ValueError, OverflowError):
+        raise CaseError("Npt, PtRef or Vec is not a finite number", fname, body[1][0], "numbers") from None
+    if np.prod(npt.astype(float)) > 1e8:
+        raise CaseError(f"Npt = {tuple(int(v) for v in npt)}: more than 1e8 nodes", fname, body[1][0],
+                        "a mesh of a sensible size")
     if np.any(npt < 1) or not np.all(np.isfinite(geo)):
         raise CaseError(f"Npt = {tuple(int(v) for v in npt)}: every axis needs at least one node (finite PtRef/Vec)",
                         fname, body[1][0], "Npt1, Npt2, Npt3 >= 1")
@@ -148,7 +151,7 @@ def read_meshdata_csv(path: str, line: int | None = None, timeloop: tuple[float,
                             "tend after at least two data times")
         t, data = t[keep], data[keep]
         ib = int(np.argmin(np.abs(t - tbeg)))
-        if ib >= len(t) - 1:
+        if ib >= len(t) - 1 or t[ib] >= t[-1]:
             raise CaseError(f"<timeloop tbegin=\"{tbeg:g}\">: the loop's first row is its last one", fname, None,
                             "tbegin well before tend")
         data[-1] = data[ib]
