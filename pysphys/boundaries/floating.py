@@ -446,30 +446,30 @@ def ft_accelerations(st: FtState, force, torque, gravity, rot=None):
     return acc * st.tdof, alpha * st.rdof
 
 
-def ft_imposed(st: FtState, t: float):
-    """(velocity, angular velocity) (nb, 3) each imposed at time t, NaN where free; None when no body has an
-    imposed table."""
-    if not any(b.linearvel or b.angularvel for b in st.bodies):
+def _tables_at(st: FtState, t: float, names: tuple[str, str], fill: float):
+    """The bodies' two tables ``names`` at time t, (nb, 3) each (``fill`` where a body has none); None when no
+    body has either."""
+    if not any(getattr(b, nm) for b in st.bodies for nm in names):
         return None
-    out = np.full((2, st.nbody, 3), np.nan)
+    out = np.full((2, st.nbody, 3), fill)
     for ib, b in enumerate(st.bodies):
-        for k, table in enumerate((b.linearvel, b.angularvel)):
+        for k, nm in enumerate(names):
+            table = getattr(b, nm)
             if table:
                 out[k, ib] = ft_table_value(t, table)
     return out[0], out[1]
+
+
+def ft_imposed(st: FtState, t: float):
+    """(velocity, angular velocity) (nb, 3) each imposed at time t, NaN where free; None when no body has an
+    imposed table."""
+    return _tables_at(st, t, ("linearvel", "angularvel"), np.nan)
 
 
 def ft_external(st: FtState, t: float):
     """(force [N], torque [N m]) (nb, 3) of the bodies' ``linearforce``/``angularforce`` at time t; None when
     no body has one."""
-    if not any(b.linearforce or b.angularforce for b in st.bodies):
-        return None
-    out = np.zeros((2, st.nbody, 3))
-    for ib, b in enumerate(st.bodies):
-        for k, table in enumerate((b.linearforce, b.angularforce)):
-            if table:
-                out[k, ib] = ft_table_value(t, table)
-    return out[0], out[1]
+    return _tables_at(st, t, ("linearforce", "angularforce"), 0.0)
 
 
 def _impose(v, imposed):

@@ -790,12 +790,17 @@ def inout_save_zsurf_vtk(state: InOutState, dirout: str, ipart: int) -> str | No
     return vtkout.write_points(path, np.array(pts), {"Zsurf": np.array(zsv), "Zone": np.array(zid, np.int32)})
 
 
-def _velocity_mesh(k: int, cfg, direction, file):
-    """(MeshTData, initialtime) of zone k's ``<meshdata>`` velocity, its load-time options applied."""
+def _read_mesh(k: int, cfg, file):
+    """Zone k's ``<meshdata>`` file (its errors named by the zone)."""
     try:
-        md = meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
+        return meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
     except CaseError as e:
         raise CaseError(f"inlet/outlet zone {k}: {e.message}", e.file or file, e.line, e.expected) from None
+
+
+def _velocity_mesh(k: int, cfg, direction, file):
+    """(MeshTData, initialtime) of zone k's ``<meshdata>`` velocity, its load-time options applied."""
+    md = _read_mesh(k, cfg, file)
     if md.ncomp == 1 and not np.any(np.asarray(direction) != 0.0):
         raise CaseError(f"inlet/outlet zone {k}: a velocity magnitude needs the zone's direction", file, cfg.line,
                         "a zone with a direction")
@@ -808,10 +813,7 @@ def _zsurf_from_mesh(k: int, z, pts, st, file):
     (2-D, or a mesh of one (axis 1, axis 2) column; JSphInOutZsurf's uniform case); in 3-D with several columns
     the level across the zone (``st.zmeshes[k]``, the table then holds the line's mean level)."""
     cfg = z.zsurf.meshdata
-    try:
-        md = meshdata.read_meshdata_csv(cfg.file, cfg.line, cfg.timeloop)
-    except CaseError as e:
-        raise CaseError(f"inlet/outlet zone {k}: {e.message}", e.file or file, e.line, e.expected) from None
+    md = _read_mesh(k, cfg, file)
     if md.ncomp != 1:
         raise CaseError(f"inlet/outlet zone {k}: the level's mesh data holds 3 components", cfg.file, None,
                         "a float array (one level per node)")
@@ -833,9 +835,7 @@ def _zsurf_from_mesh(k: int, z, pts, st, file):
         s_line = sp.min() + st.dp * np.arange(nline)
         lxy = base[None, :] + s_line[:, None] * w[None, :]
         p3 = np.c_[lxy, np.full(nline, pts[:, 2].min())]
-        vals = np.array([meshdata.mesh_value(meshdata.MeshTData(md.times[j:j + 1], md.ptref, md.vecs, md.npt,
-                                                                md.data[j:j + 1], md.data12, md.name), 0.0, p3)[:, 0]
-                         for j in range(len(md.times))])
+        vals = meshdata.mesh_rows(md, p3)[:, :, 0]
         st.zmeshes[k] = (md.times - float(cfg.initialtime), lxy, vals)
         return st.zmeshes[k][0], vals.mean(axis=1)
     centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))

@@ -227,11 +227,8 @@ def _axis(md: MeshTData, pos: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarra
     return c0, c1, w
 
 
-def mesh_value(md: MeshTData, t: float, pos: np.ndarray) -> np.ndarray:
-    """(n, ncomp) values at positions ``pos`` (n, 3) and simulation-data time t (module docstring)."""
-    pos = np.asarray(pos, float).reshape(-1, 3)
-    k0, k1, f = time_weights(md.times, data_time(md, t))
-    frame = (1.0 - f) * md.data[k0] + f * md.data[k1]              # (nnodes, ncomp)
+def _spatial(md: MeshTData, frame: np.ndarray, pos: np.ndarray) -> np.ndarray:
+    """(n, ncomp) values of one frame (nnodes, ncomp) at positions ``pos`` (n, 3): multilinear, clamped."""
     n1, n2 = int(md.npt[0]), int(md.npt[1])
     axes = [_axis(md, pos, k) for k in range(2 if md.data12 else 3)]
     if md.data12:
@@ -248,6 +245,19 @@ def mesh_value(md: MeshTData, t: float, pos: np.ndarray) -> np.ndarray:
                     idx = idx + (c1 if bk else c0) * stride
                 out += w[:, None] * frame[idx]
     return out
+
+
+def mesh_value(md: MeshTData, t: float, pos: np.ndarray) -> np.ndarray:
+    """(n, ncomp) values at positions ``pos`` (n, 3) and simulation-data time t (module docstring)."""
+    pos = np.asarray(pos, float).reshape(-1, 3)
+    k0, k1, f = time_weights(md.times, data_time(md, t))
+    return _spatial(md, (1.0 - f) * md.data[k0] + f * md.data[k1], pos)
+
+
+def mesh_rows(md: MeshTData, pos: np.ndarray) -> np.ndarray:
+    """(nt, n, ncomp): the values at positions ``pos`` (n, 3) at every data time (a row per time)."""
+    pos = np.asarray(pos, float).reshape(-1, 3)
+    return np.array([_spatial(md, md.data[k], pos) for k in range(len(md.times))])
 
 
 def mesh_value_scalar_reference(md: MeshTData, t: float, p) -> np.ndarray:
@@ -299,10 +309,7 @@ def line_levels(times: np.ndarray, vals: np.ndarray, t: float) -> np.ndarray:
 def zsurf_table(md: MeshTData, centre, initialtime: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(times − initialtime, level at ``centre`` at each data time): the uniform level of a zone (2-D, or a
     single-column mesh)."""
-    vals = np.array([mesh_value(MeshTData(md.times[k:k + 1], md.ptref, md.vecs, md.npt, md.data[k:k + 1],
-                                          md.data12, md.name), 0.0, np.asarray(centre, float))[0, 0]
-                     for k in range(len(md.times))])
-    return md.times - float(initialtime), vals
+    return md.times - float(initialtime), mesh_rows(md, centre)[:, 0, 0]
 
 
 # -- the resume State ---------------------------------------------------------------------------------------
